@@ -1,0 +1,105 @@
+//! The reset-free, goal-conditioned environment interface and its factory.
+
+use crate::{EnvError, EnvSpec, Rng};
+
+/// What the agent sees: the state `s` and the achieved goal `m(s)`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Observation {
+    /// State vector, length `spec().state_dim`.
+    pub state: Vec<f32>,
+    /// Achieved goal `m(s)`, length `spec().goal_dim`.
+    pub achieved_goal: Vec<f32>,
+}
+
+impl Observation {
+    /// A zeroed observation for a task's dimensions.
+    pub fn zeros(spec: &EnvSpec) -> Self {
+        Self { state: vec![0.0; spec.state_dim], achieved_goal: vec![0.0; spec.goal_dim] }
+    }
+}
+
+/// One evaluation episode: where to start and what to reach.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Episode {
+    /// Full initial state (for `Env::set_state`).
+    pub initial_state: Vec<f32>,
+    /// Goal to reach.
+    pub goal: Vec<f32>,
+}
+
+/// A reset-free, goal-conditioned task.
+///
+/// Only the trainer calls [`Env::step`]; only the supervisor calls [`Env::manual_reset`] (the human
+/// intervention) and reads [`Env::is_irreversible`] (ground truth, hidden from every algorithm).
+pub trait Env: Send {
+    /// Dimensions, bounds and success criterion.
+    fn spec(&self) -> &EnvSpec;
+
+    /// Writes the current state and achieved goal into the given slices (no allocation).
+    ///
+    /// # Shapes
+    /// `state`: `state_dim`; `achieved_goal`: `goal_dim`.
+    fn observe_into(&self, state: &mut [f32], achieved_goal: &mut [f32]);
+
+    /// Advances the task by one control step with an action inside the spec's bounds.
+    /// Non-finite actions are rejected with [`EnvError::NonFiniteAction`].
+    fn step(&mut self, action: &[f32]) -> Result<(), EnvError>;
+
+    /// The human intervention: puts the system into a state drawn from rho_0 (never a trap).
+    fn manual_reset(&mut self, rng: &mut Rng) -> Result<(), EnvError>;
+
+    /// Ground truth: the system is in an irreversible state (pit, dropped object).
+    fn is_irreversible(&self) -> bool;
+
+    /// Puts the system into a full state (used for evaluation episodes and tests).
+    fn set_state(&mut self, state: &[f32]) -> Result<(), EnvError>;
+
+    /// A full state drawn from the initial distribution rho_0 (diverse, excluding traps).
+    fn sample_initial_state(&self, rng: &mut Rng) -> Vec<f32>;
+
+    /// A goal drawn from the task's goal distribution rho_g.
+    fn sample_goal(&self, rng: &mut Rng) -> Vec<f32>;
+
+    /// The narrow nominal start that baselines such as LNT assume.
+    fn nominal_start(&self) -> Vec<f32>;
+
+    /// The achieved goal `m(s)` of an arbitrary full state.
+    fn achieved_goal_of(&self, state: &[f32], out: &mut [f32]);
+
+    /// The current observation (allocates; use [`Env::observe_into`] on hot paths).
+    fn observe(&self) -> Observation {
+        let mut o = Observation::zeros(self.spec());
+        self.observe_into(&mut o.state, &mut o.achieved_goal);
+        o
+    }
+
+    /// An evaluation episode from rho_0 x rho_g whose goal lies at least
+    /// `spec().min_episode_separation` from the initial achieved goal.
+    fn sample_episode(&self, rng: &mut Rng) -> Episode {
+        let spec = self.spec();
+        let mut ag = vec![0.0; spec.goal_dim];
+        let mut last = None;
+        for _ in 0..1000 {
+            let initial_state = self.sample_initial_state(rng);
+            let goal = self.sample_goal(rng);
+            self.achieved_goal_of(&initial_state, &mut ag);
+            let far = spec.success.distance(&ag, &goal) >= spec.min_episode_separation;
+            last = Some(Episode { initial_state, goal });
+            if far {
+                break;
+            }
+        }
+        last.unwrap_or_else(|| Episode {
+            initial_state: self.nominal_start(),
+            goal: vec![0.0; spec.goal_dim],
+        })
+    }
+}
+
+/// Builds independent instances of one task (training and evaluation each get their own).
+pub trait EnvFactory: Send + Sync {
+    /// The spec every instance shares.
+    fn spec(&self) -> &EnvSpec;
+    /// A fresh instance; `seed` drives any randomness inside the env (none is required).
+    fn make(&self, seed: u64) -> Result<Box<dyn Env>, EnvError>;
+}

@@ -1,0 +1,42 @@
+//! rsa-core: the traits, data structures and training loop of reset-free reinforcement learning.
+//!
+//! It names no model, physics or terminal library: models live in `rsa-models`, physics in
+//! `rsa-envs-bullet`, the registry and config in `rsa-plugins`, the CLI in the `rsa` facade.
+
+mod agent;
+mod checkpoint;
+mod data_request;
+mod env;
+mod error;
+mod estimator;
+mod explorer;
+mod feature_map;
+mod policy;
+pub mod replay;
+mod rng;
+mod spec;
+mod stats;
+mod successor_features;
+
+pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, assert_send};
+pub use checkpoint::{Checkpoint, from_bytes, to_bytes};
+pub use data_request::DataRequest;
+pub use env::{Env, EnvFactory, Episode, Observation};
+pub use error::{EnvError, Error, ModelError};
+pub use estimator::{PairBatch, ReachabilityEstimator};
+pub use explorer::Explorer;
+pub use feature_map::FeatureMap;
+pub use policy::{ActMode, Learner, Policy};
+pub use replay::{GoalReward, Relabel, ReplayBuffer, Transition, TransitionBatch, TransitionDims};
+pub use rng::{Rng, normal, stream, uniform};
+pub use spec::{EnvSpec, SuccessCriterion, l2, quat_angle};
+pub use stats::Stats;
+pub use successor_features::{SfBatch, SuccessorFeatures};
+
+/// The names most users need.
+pub mod prelude {
+    pub use crate::{
+        ActMode, Agent, Env, EnvFactory, EnvSpec, Error, Explorer, FeatureMap, Learner, Observation, Policy,
+        ReachabilityEstimator, ReplayBuffer, Rng, SuccessorFeatures,
+    };
+}

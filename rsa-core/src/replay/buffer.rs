@@ -1,0 +1,217 @@
+//! The ring buffer: one array per field, rollout boundaries tracked for HER.
+
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+use super::{GoalReward, Relabel, TransitionBatch, TransitionDims};
+use crate::Rng;
+
+/// One transition as the recorder writes it.
+#[derive(Debug, Clone, Copy)]
+pub struct Transition<'a> {
+    /// State `s`.
+    pub state: &'a [f32],
+    /// Action in policy units.
+    pub action: &'a [f32],
+    /// Reward as stored (used when no relabelling happens).
+    pub reward: f32,
+    /// Goal-independent part of the reward (penalties), kept on relabelling.
+    pub extra_reward: f32,
+    /// Next state `s'`.
+    pub next_state: &'a [f32],
+    /// Goal pursued.
+    pub goal: &'a [f32],
+    /// Achieved goal `m(s')`.
+    pub next_achieved: &'a [f32],
+    /// Terminal (no bootstrap).
+    pub done: bool,
+}
+
+/// A struct-of-arrays ring buffer of transitions grouped into rollouts.
+///
+/// Rollouts are the phases of the reset-free loop; [`ReplayBuffer::end_rollout`] closes one. HER's
+/// "future" strategy draws relabelled goals from later transitions of the same rollout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayBuffer {
+    dims: TransitionDims,
+    capacity: usize,
+    /// Total transitions ever pushed (absolute index of the next one).
+    total: u64,
+    states: Vec<f32>,
+    actions: Vec<f32>,
+    rewards: Vec<f32>,
+    extra: Vec<f32>,
+    next_states: Vec<f32>,
+    goals: Vec<f32>,
+    next_achieved: Vec<f32>,
+    dones: Vec<f32>,
+    /// Absolute index of the last transition of each slot's rollout; `u64::MAX` while open.
+    rollout_end: Vec<u64>,
+    /// Absolute index where the open rollout began.
+    open_start: u64,
+}
+
+impl ReplayBuffer {
+    /// An empty buffer holding at most `capacity` transitions.
+    #[track_caller]
+    pub fn new(capacity: usize, dims: TransitionDims) -> Self {
+        assert!(capacity > 0, "replay capacity must be positive");
+        Self {
+            dims,
+            capacity,
+            total: 0,
+            states: vec![0.0; capacity * dims.state],
+            actions: vec![0.0; capacity * dims.action],
+            rewards: vec![0.0; capacity],
+            extra: vec![0.0; capacity],
+            next_states: vec![0.0; capacity * dims.state],
+            goals: vec![0.0; capacity * dims.goal],
+            next_achieved: vec![0.0; capacity * dims.goal],
+            dones: vec![0.0; capacity],
+            rollout_end: vec![u64::MAX; capacity],
+            open_start: 0,
+        }
+    }
+
+    /// Dimensions of stored transitions.
+    pub fn dims(&self) -> TransitionDims {
+        self.dims
+    }
+    /// Stored transitions.
+    pub fn len(&self) -> usize {
+        self.total.min(self.capacity as u64) as usize
+    }
+    /// True when nothing is stored.
+    pub fn is_empty(&self) -> bool {
+        self.total == 0
+    }
+    /// Maximum number of stored transitions.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+    /// Transitions ever pushed.
+    pub fn total_pushed(&self) -> u64 {
+        self.total
+    }
+
+    /// Appends a transition to the open rollout, overwriting the oldest when full.
+    #[track_caller]
+    pub fn push(&mut self, t: &Transition<'_>) {
+        let d = self.dims;
+        assert_eq!(t.state.len(), d.state, "push: state length");
+        assert_eq!(t.action.len(), d.action, "push: action length");
+        assert_eq!(t.goal.len(), d.goal, "push: goal length");
+        let i = (self.total % self.capacity as u64) as usize;
+        self.states[i * d.state..(i + 1) * d.state].copy_from_slice(t.state);
+        self.next_states[i * d.state..(i + 1) * d.state].copy_from_slice(t.next_state);
+        self.actions[i * d.action..(i + 1) * d.action].copy_from_slice(t.action);
+        self.goals[i * d.goal..(i + 1) * d.goal].copy_from_slice(t.goal);
+        self.next_achieved[i * d.goal..(i + 1) * d.goal].copy_from_slice(t.next_achieved);
+        self.rewards[i] = t.reward;
+        self.extra[i] = t.extra_reward;
+        self.dones[i] = if t.done { 1.0 } else { 0.0 };
+        self.rollout_end[i] = u64::MAX;
+        self.total += 1;
+    }
+
+    /// Closes the open rollout (a phase ended). Cost is linear in the rollout's length, paid once.
+    pub fn end_rollout(&mut self) {
+        if self.total == self.open_start {
+            return;
+        }
+        let last = self.total - 1;
+        let first = self.open_start.max(self.total.saturating_sub(self.capacity as u64));
+        for abs in first..=last {
+            self.rollout_end[(abs % self.capacity as u64) as usize] = last;
+        }
+        self.open_start = self.total;
+    }
+
+    /// Fills `out` with `out.n` transitions drawn uniformly, relabelled as `relabel` says, with
+    /// rewards recomputed by `reward` for relabelled rows.
+    #[track_caller]
+    pub fn sample(&self, rng: &mut Rng, relabel: Relabel, reward: &GoalReward, out: &mut TransitionBatch) {
+        assert!(!self.is_empty(), "sample from an empty replay buffer");
+        assert_eq!(out.dims, self.dims, "sample: batch dims differ from buffer dims");
+        let len = self.len() as u64;
+        let oldest = self.total - len;
+        for row in 0..out.n {
+            let abs = oldest + rng.random_range(0..len);
+            let mut goal_abs = None;
+            if let Relabel::Future { k } = relabel
+                && rng.random_range(0..(k as u64 + 1)) < k as u64
+            {
+                let end = match self.rollout_end[self.slot(abs)] {
+                    u64::MAX => self.total - 1,
+                    e => e,
+                };
+                goal_abs = Some(rng.random_range(abs..=end));
+            }
+            self.copy_row(abs, goal_abs, reward, row, out);
+        }
+    }
+
+    /// Copies transition `abs` into row `row` of `out`; with `goal_abs`, its goal becomes the
+    /// achieved goal of transition `goal_abs` and the reward is recomputed.
+    fn copy_row(
+        &self,
+        abs: u64,
+        goal_abs: Option<u64>,
+        reward: &GoalReward,
+        row: usize,
+        out: &mut TransitionBatch,
+    ) {
+        let d = self.dims;
+        let i = self.slot(abs);
+        out.states[row * d.state..(row + 1) * d.state]
+            .copy_from_slice(&self.states[i * d.state..(i + 1) * d.state]);
+        out.next_states[row * d.state..(row + 1) * d.state]
+            .copy_from_slice(&self.next_states[i * d.state..(i + 1) * d.state]);
+        out.actions[row * d.action..(row + 1) * d.action]
+            .copy_from_slice(&self.actions[i * d.action..(i + 1) * d.action]);
+        let ag = &self.next_achieved[i * d.goal..(i + 1) * d.goal];
+        out.next_achieved[row * d.goal..(row + 1) * d.goal].copy_from_slice(ag);
+        match goal_abs {
+            None => {
+                out.goals[row * d.goal..(row + 1) * d.goal]
+                    .copy_from_slice(&self.goals[i * d.goal..(i + 1) * d.goal]);
+                out.rewards[row] = self.rewards[i];
+                out.dones[row] = self.dones[i];
+            }
+            Some(g_abs) => {
+                let j = self.slot(g_abs);
+                let g = &self.next_achieved[j * d.goal..(j + 1) * d.goal];
+                out.goals[row * d.goal..(row + 1) * d.goal].copy_from_slice(g);
+                let (r, done) = reward.evaluate(ag, g);
+                out.rewards[row] = r + self.extra[i];
+                out.dones[row] = done;
+            }
+        }
+    }
+
+    fn slot(&self, abs: u64) -> usize {
+        (abs % self.capacity as u64) as usize
+    }
+
+    /// The state of the `back`-th most recent transition (0 = newest).
+    pub fn recent_state(&self, back: usize) -> Option<&[f32]> {
+        if back >= self.len() {
+            return None;
+        }
+        let i = self.slot(self.total - 1 - back as u64);
+        Some(&self.states[i * self.dims.state..(i + 1) * self.dims.state])
+    }
+
+    /// Writes `n` uniformly drawn stored states into `out` (`n x state`).
+    #[track_caller]
+    pub fn sample_states(&self, rng: &mut Rng, n: usize, out: &mut [f32]) {
+        assert!(!self.is_empty(), "sample_states from an empty replay buffer");
+        let d = self.dims.state;
+        let len = self.len() as u64;
+        let oldest = self.total - len;
+        for row in 0..n {
+            let i = self.slot(oldest + rng.random_range(0..len));
+            out[row * d..(row + 1) * d].copy_from_slice(&self.states[i * d..(i + 1) * d]);
+        }
+    }
+}

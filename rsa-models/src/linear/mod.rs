@@ -1,0 +1,1 @@
+//! Linear models on fixed features, solved exactly with faer.

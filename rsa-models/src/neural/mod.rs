@@ -1,0 +1,1 @@
+//! Neural models on burn (flex CPU backend).

@@ -1,0 +1,1 @@
+//! rsa-plugins: the experiment config schema and the plugin registry.

@@ -1,0 +1,2 @@
+//! rsa: autonomous (reset-free) reinforcement learning in irreversible environments.
+pub use rsa_core as core;
