@@ -82,6 +82,16 @@ pub enum ModelError {
     /// A failure in the model library.
     #[error("model backend: {0}")]
     Backend(String),
+    /// A model configuration value is out of range. Names the field and the allowed values.
+    #[error("config `{field}` = {value}: {allowed}")]
+    InvalidConfig {
+        /// Dotted path of the field.
+        field: String,
+        /// The bad value.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
 }
 
 /// The crate-level error: everything the training loop can fail with.
