@@ -1,0 +1,136 @@
+//! Configuration of [`LinearSf`](super::LinearSf): LSTD(0) successor features of the reset policy.
+
+use rsa_core::ModelError;
+use serde::{Deserialize, Serialize};
+
+use super::selected::MAX_SELECTED;
+use super::util::invalid;
+use super::{FeatureMapConfig, LinearSf, RbfGridConfig};
+
+/// How the LSTD statistics follow the changing reset policy.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LstdMemory {
+    /// Solve from scratch on the most recent `len` transitions at each update (asks for a window).
+    Window {
+        /// Window length in transitions.
+        len: usize,
+    },
+    /// Keep exponentially forgotten statistics, `A <- factor A + (1 - factor) A_batch`, fed with
+    /// minibatches of `batch_size` transitions.
+    Forgetting {
+        /// Forgetting factor in `[0, 1)`.
+        factor: f64,
+        /// Minibatch size asked for.
+        batch_size: usize,
+    },
+}
+
+/// Parameters of [`LinearSf`]. Defaults suit the point maze: features are normalised RBFs of the
+/// position `(x, y)` (state indices 0 and 1) on a 10 x 6 grid over the 5 x 3 m interior.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LinearSfConfig {
+    /// Discount factor (default: 0.99).
+    pub gamma: f64,
+    /// Coordinates of `[s, a]` fed to the feature map; `None` = all (default: `[0, 1]`).
+    pub input_indices: Option<Vec<usize>>,
+    /// Feature map of the selected coordinates (default: `rbf_grid` 10 x 6 over `[0, 5] x [0, 3]`).
+    pub features: FeatureMapConfig,
+    /// Ridge added to the (averaged) LSTD matrix (default: 1e-3).
+    pub ridge: f64,
+    /// Window or forgetting (default: window of 20000 transitions).
+    pub memory: LstdMemory,
+    /// Solve on every `solve_every`-th update call, skipping the others (default: 1).
+    pub solve_every: usize,
+    /// Predict `psi_bar + w . f` where `psi_bar = mean(phi) / (1 - gamma)`, so regions the data
+    /// never covered fall back to the average instead of 0 (which would read as "irreversible")
+    /// (default: true).
+    pub shrink_to_mean: bool,
+}
+
+impl Default for LinearSfConfig {
+    fn default() -> Self {
+        Self {
+            gamma: 0.99,
+            input_indices: Some(vec![0, 1]),
+            features: FeatureMapConfig::RbfGrid(RbfGridConfig {
+                centres: vec![10, 6],
+                ..RbfGridConfig::default()
+            }),
+            ridge: 1e-3,
+            memory: LstdMemory::Window { len: 20_000 },
+            solve_every: 1,
+            shrink_to_mean: true,
+        }
+    }
+}
+
+impl LinearSfConfig {
+    /// Number of inputs the feature map sees.
+    pub(crate) fn map_input_dim(&self, state_dim: usize, action_dim: usize) -> usize {
+        self.input_indices.as_ref().map_or(state_dim + action_dim, Vec::len)
+    }
+
+    /// Checks every field for the given dimensions.
+    pub fn validate(&self, state_dim: usize, action_dim: usize) -> Result<(), ModelError> {
+        if state_dim == 0 {
+            return Err(invalid("state_dim", 0, "at least 1"));
+        }
+        if !(self.gamma.is_finite() && (0.0..1.0).contains(&self.gamma)) {
+            return Err(invalid("gamma", self.gamma, "0 <= gamma < 1"));
+        }
+        validate_indices(self.input_indices.as_deref(), state_dim + action_dim, "input_indices", "[s, a]")?;
+        if matches!(self.features, FeatureMapConfig::Pair(_)) {
+            return Err(invalid("features.kind", "pair", "rbf_grid, random_fourier, polynomial or identity"));
+        }
+        self.features.validate(self.map_input_dim(state_dim, action_dim), "features")?;
+        if !(self.ridge.is_finite() && self.ridge >= 0.0) {
+            return Err(invalid("ridge", self.ridge, "a finite number >= 0"));
+        }
+        match self.memory {
+            LstdMemory::Window { len: 0 } => return Err(invalid("memory.len", 0, "at least 1 transition")),
+            LstdMemory::Forgetting { factor, batch_size } => {
+                if !(factor.is_finite() && (0.0..1.0).contains(&factor)) {
+                    return Err(invalid("memory.factor", factor, "0 <= factor < 1"));
+                }
+                if batch_size == 0 {
+                    return Err(invalid("memory.batch_size", 0, "at least 1"));
+                }
+            }
+            LstdMemory::Window { .. } => {}
+        }
+        if self.solve_every == 0 {
+            return Err(invalid("solve_every", 0, "at least 1 (1 = solve on every update)"));
+        }
+        Ok(())
+    }
+
+    /// Validates and builds the model; `seed` drives any random features.
+    pub fn init(&self, state_dim: usize, action_dim: usize, seed: u64) -> Result<LinearSf, ModelError> {
+        self.validate(state_dim, action_dim)?;
+        LinearSf::new(self.clone(), state_dim, action_dim, seed)
+    }
+}
+
+/// Checks optional input indices against the input length.
+pub(crate) fn validate_indices(
+    indices: Option<&[usize]>,
+    len: usize,
+    field: &str,
+    what: &str,
+) -> Result<(), ModelError> {
+    if let Some(idx) = indices {
+        if idx.is_empty() || idx.len() > MAX_SELECTED {
+            return Err(invalid(
+                field,
+                idx,
+                &format!("1..={MAX_SELECTED} indices into {what} (length {len}), or omit it for all"),
+            ));
+        }
+        if let Some(&bad) = idx.iter().find(|&&i| i >= len) {
+            return Err(invalid(field, bad, &format!("indices < {len} (the length of {what})")));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,285 @@
+//! `LogisticSie`: the state information estimator `I(s, g) = sigmoid(beta . f(s, g))` fitted by
+//! IRLS on a window of labelled forward-rollout pairs (paper Eq. 3).
+
+use rsa_core::{Checkpoint, DataRequest, FeatureMap, ModelError, PairBatch, ReachabilityEstimator, Stats};
+use serde::{Deserialize, Serialize};
+
+use super::irls::irls;
+use super::util::{Scratch, check_finite, f64_bits, gather, sigmoid};
+use super::{FeatureMapConfig, LogisticSieConfig, PairFeatures};
+
+/// Rows mapped per chunk in `predict` (bounds the feature scratch).
+const CHUNK: usize = 256;
+
+/// The features of the estimator: a pair map (fast cross scoring) or any map of `[s, g]`.
+#[derive(Clone)]
+enum SieFeatures {
+    Pair(PairFeatures),
+    Joint(Box<dyn FeatureMap>),
+}
+
+impl SieFeatures {
+    fn output_dim(&self) -> usize {
+        match self {
+            SieFeatures::Pair(p) => p.output_dim(),
+            SieFeatures::Joint(m) => m.output_dim(),
+        }
+    }
+}
+
+/// Learnt state of a [`LogisticSie`] (what a checkpoint holds).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct SieState {
+    #[serde(with = "f64_bits")]
+    beta: Vec<f64>,
+    fit_calls: u64,
+    refits: u64,
+}
+
+/// L2-regularised logistic regression on fixed pair features, refitted by Newton/IRLS (Cholesky
+/// of the Hessian, warm-started from the last fit) on the most recent window of pairs.
+#[derive(Clone)]
+pub struct LogisticSie {
+    config: LogisticSieConfig,
+    state_dim: usize,
+    goal_dim: usize,
+    features: SieFeatures,
+    state: SieState,
+    input: Scratch<f32>,
+    feats: Scratch<f32>,
+    cross: Scratch<f32>,
+    scores: Scratch<f64>,
+}
+
+impl std::fmt::Debug for LogisticSie {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LogisticSie")
+            .field("state_dim", &self.state_dim)
+            .field("goal_dim", &self.goal_dim)
+            .field("features", &self.features.output_dim())
+            .field("refits", &self.state.refits)
+            .finish()
+    }
+}
+
+impl LogisticSie {
+    pub(crate) fn new(
+        config: LogisticSieConfig,
+        state_dim: usize,
+        goal_dim: usize,
+        seed: u64,
+    ) -> Result<Self, ModelError> {
+        let mut rng = rsa_core::stream(seed, "linear/sie/features");
+        let features = match &config.features {
+            FeatureMapConfig::Pair(p) => SieFeatures::Pair(p.build(state_dim, goal_dim, &mut rng)?),
+            other => SieFeatures::Joint(other.build(state_dim + goal_dim, &mut rng)?),
+        };
+        let d = features.output_dim();
+        Ok(Self {
+            config,
+            state_dim,
+            goal_dim,
+            features,
+            state: SieState { beta: vec![0.0; d], fit_calls: 0, refits: 0 },
+            input: Scratch::default(),
+            feats: Scratch::default(),
+            cross: Scratch::default(),
+            scores: Scratch::default(),
+        })
+    }
+
+    /// The configuration it was built from.
+    pub fn config(&self) -> &LogisticSieConfig {
+        &self.config
+    }
+
+    /// Number of features `d`.
+    pub fn feature_dim(&self) -> usize {
+        self.features.output_dim()
+    }
+
+    /// The current weights `beta` (length `d`).
+    pub fn weights(&self) -> &[f64] {
+        &self.state.beta
+    }
+
+    /// Replaces the weights (e.g. to warm-start from another model).
+    #[track_caller]
+    pub fn set_weights(&mut self, beta: &[f64]) {
+        assert_eq!(beta.len(), self.state.beta.len(), "set_weights: length must be feature_dim");
+        self.state.beta.copy_from_slice(beta);
+    }
+
+    /// Maps `n` pairs to features.
+    ///
+    /// # Shapes
+    /// `states`: `n x state_dim`, `goals`: `n x goal_dim`, `out`: `n x feature_dim`.
+    pub fn features_of(&mut self, states: &[f32], goals: &[f32], out: &mut [f32]) {
+        let n = states.len() / self.state_dim;
+        match &self.features {
+            SieFeatures::Pair(p) => p.map_pairs(states, goals, out),
+            SieFeatures::Joint(m) => {
+                let (sd, gd) = (self.state_dim, self.goal_dim);
+                let buf = self.input.get(n * (sd + gd));
+                for i in 0..n {
+                    let parts = [&states[i * sd..(i + 1) * sd], &goals[i * gd..(i + 1) * gd]];
+                    gather(&parts, None, &mut buf[i * (sd + gd)..(i + 1) * (sd + gd)]);
+                }
+                m.map(buf, out);
+            }
+        }
+    }
+
+    /// The logits `beta . f(s_i, g_i)`.
+    ///
+    /// # Shapes
+    /// `states`: `n x state_dim`, `goals`: `n x goal_dim`, `out`: `n`.
+    #[track_caller]
+    pub fn logits(&mut self, states: &[f32], goals: &[f32], out: &mut [f64]) {
+        let (sd, gd, d) = (self.state_dim, self.goal_dim, self.feature_dim());
+        let n = out.len();
+        assert_eq!(states.len(), n * sd, "logits: states must be n x {sd}");
+        assert_eq!(goals.len(), n * gd, "logits: goals must be n x {gd}");
+        let mut feats = std::mem::take(&mut self.feats);
+        for start in (0..n).step_by(CHUNK) {
+            let m = CHUNK.min(n - start);
+            let f = feats.get(m * d);
+            self.features_of(&states[start * sd..(start + m) * sd], &goals[start * gd..(start + m) * gd], f);
+            for (r, o) in out[start..start + m].iter_mut().enumerate() {
+                *o =
+                    f[r * d..(r + 1) * d].iter().zip(&self.state.beta).map(|(&x, &b)| f64::from(x) * b).sum();
+            }
+        }
+        self.feats = feats;
+    }
+}
+
+impl Checkpoint for LogisticSie {
+    fn save_state(&self) -> Result<Vec<u8>, ModelError> {
+        rsa_core::to_bytes(&self.state)
+    }
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let s: SieState = rsa_core::from_bytes(bytes)?;
+        if s.beta.len() != self.state.beta.len() {
+            return Err(ModelError::Checkpoint(format!(
+                "LogisticSie: checkpoint has {} weights, this model has {} features",
+                s.beta.len(),
+                self.state.beta.len()
+            )));
+        }
+        self.state = s;
+        Ok(())
+    }
+}
+
+impl ReachabilityEstimator for LogisticSie {
+    fn state_dim(&self) -> usize {
+        self.state_dim
+    }
+    fn goal_dim(&self) -> usize {
+        self.goal_dim
+    }
+
+    #[track_caller]
+    fn predict(&mut self, states: &[f32], goals: &[f32], out: &mut [f32]) {
+        let n = out.len();
+        let mut z = std::mem::take(&mut self.scores);
+        let zs = z.get(n);
+        self.logits(states, goals, zs);
+        for (o, &v) in out.iter_mut().zip(zs.iter()) {
+            *o = sigmoid(v) as f32;
+        }
+        self.scores = z;
+    }
+
+    fn fit(&mut self, data: PairBatch<'_>) -> Result<Stats, ModelError> {
+        let (sd, gd, d) = (self.state_dim, self.goal_dim, self.feature_dim());
+        let n = data.n;
+        assert_eq!(data.states.len(), n * sd, "fit: states must be n x {sd}");
+        assert_eq!(data.goals.len(), n * gd, "fit: goals must be n x {gd}");
+        assert_eq!(data.labels.len(), n, "fit: labels must be n");
+        self.state.fit_calls += 1;
+        if (self.state.fit_calls - 1) % self.config.refit_every as u64 != 0 {
+            return Ok(Stats::new().with("charts/sie_refit", 0.0));
+        }
+        if n == 0 {
+            return Err(ModelError::NotEnoughData { what: "LogisticSie::fit", have: 0, need: 1 });
+        }
+        check_finite("LogisticSie::fit states", data.states)?;
+        check_finite("LogisticSie::fit goals", data.goals)?;
+        if let Some(i) = data.labels.iter().position(|l| !(0.0..=1.0).contains(l)) {
+            return Err(ModelError::NonFinite {
+                what: "LogisticSie::fit labels (must be in [0, 1])",
+                index: i,
+                value: f64::from(data.labels[i]),
+            });
+        }
+        // Features in f64, mapped in chunks.
+        let mut x = vec![0f64; n * d];
+        let mut feats = std::mem::take(&mut self.feats);
+        for start in (0..n).step_by(CHUNK) {
+            let m = CHUNK.min(n - start);
+            let f = feats.get(m * d);
+            self.features_of(
+                &data.states[start * sd..(start + m) * sd],
+                &data.goals[start * gd..(start + m) * gd],
+                f,
+            );
+            for (xv, &fv) in x[start * d..(start + m) * d].iter_mut().zip(f.iter()) {
+                *xv = f64::from(fv);
+            }
+        }
+        self.feats = feats;
+        let y: Vec<f64> = data.labels.iter().map(|&l| f64::from(l)).collect();
+        let positives: f64 = y.iter().sum();
+        let w: Vec<f64> = if self.config.class_balance && positives > 0.0 && positives < n as f64 {
+            let (wp, wn) = (n as f64 / (2.0 * positives), n as f64 / (2.0 * (n as f64 - positives)));
+            y.iter().map(|&l| l * wp + (1.0 - l) * wn).collect()
+        } else {
+            vec![1.0; n]
+        };
+        let c = &self.config;
+        let report = irls(&x, &y, &w, d, c.l2, c.max_iter, c.tol, &mut self.state.beta)?;
+        self.state.refits += 1;
+        Ok(Stats::new()
+            .with("charts/sie_refit", 1.0)
+            .with("losses/sie_bce", report.mean_bce)
+            .with("charts/sie_iterations", report.iterations as f64)
+            .with("charts/sie_converged", if report.converged { 1.0 } else { 0.0 })
+            .with("charts/sie_grad_max", report.grad_max)
+            .with("charts/sie_positive_rate", positives / n as f64))
+    }
+
+    fn data_request(&self) -> DataRequest {
+        DataRequest::Window { len: self.config.window }
+    }
+
+    #[track_caller]
+    fn predict_cross(&mut self, states: &[f32], goals: &[f32], out: &mut [f32]) {
+        let (sd, gd) = (self.state_dim, self.goal_dim);
+        let (n_s, n_g) = (states.len() / sd, goals.len() / gd);
+        assert_eq!(out.len(), n_s * n_g, "predict_cross: out must be n_g x n_s");
+        let mut z = std::mem::take(&mut self.scores);
+        let zs = z.get(n_s * n_g);
+        match &self.features {
+            SieFeatures::Pair(p) => p.cross_scores(states, goals, &self.state.beta, &mut self.cross.0, zs),
+            SieFeatures::Joint(_) => {
+                // One goal at a time: repeat it against every state.
+                let mut g_rep = std::mem::take(&mut self.cross);
+                for j in 0..n_g {
+                    let g = g_rep.get(n_s * gd);
+                    for i in 0..n_s {
+                        g[i * gd..(i + 1) * gd].copy_from_slice(&goals[j * gd..(j + 1) * gd]);
+                    }
+                    let g: Vec<f32> = g.to_vec();
+                    self.logits(states, &g, &mut zs[j * n_s..(j + 1) * n_s]);
+                }
+                self.cross = g_rep;
+            }
+        }
+        for (o, &v) in out.iter_mut().zip(zs.iter()) {
+            *o = sigmoid(v) as f32;
+        }
+        self.scores = z;
+    }
+}
