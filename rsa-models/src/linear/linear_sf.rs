@@ -105,6 +105,20 @@ impl LinearSf {
         (&self.state.w, self.state.psi_bar)
     }
 
+    /// Changes the ridge (e.g. after a [`ModelError::Singular`]); takes effect at the next solve.
+    pub fn set_ridge(&mut self, ridge: f64) {
+        self.config.ridge = ridge;
+    }
+
+    /// Solves the LSTD system now from the statistics already accumulated (e.g. after raising
+    /// the ridge). On error the previous solution stays in force.
+    pub fn solve_now(&mut self) -> Result<(), ModelError> {
+        if !self.state.has_stats {
+            return Err(ModelError::NotEnoughData { what: "LinearSf::solve_now", have: 0, need: 1 });
+        }
+        self.solve()
+    }
+
     /// Features of `[s_i, a_i]` into `out` (`n x feature_dim`).
     fn features(&mut self, states: &[f32], actions: &[f32], out: &mut [f32]) {
         let (sd, ad) = (self.state_dim, self.action_dim);

@@ -98,6 +98,11 @@ impl LogisticSie {
         self.features.output_dim()
     }
 
+    /// Changes the L2 penalty (e.g. after a [`ModelError::Singular`]); used from the next fit on.
+    pub fn set_l2(&mut self, l2: f64) {
+        self.config.l2 = l2;
+    }
+
     /// The current weights `beta` (length `d`).
     pub fn weights(&self) -> &[f64] {
         &self.state.beta
