@@ -4,6 +4,7 @@
 //! `rsa-envs-bullet`, the registry and config in `rsa-plugins`, the CLI in the `rsa` facade.
 
 mod agent;
+pub mod builtin;
 mod checkpoint;
 mod data_request;
 mod env;
@@ -17,6 +18,8 @@ mod rng;
 mod spec;
 mod stats;
 mod successor_features;
+#[cfg(feature = "testing")]
+pub mod testing;
 
 pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, assert_send};
 pub use checkpoint::{Checkpoint, from_bytes, to_bytes};
