@@ -20,6 +20,7 @@ mod stats;
 mod successor_features;
 #[cfg(feature = "testing")]
 pub mod testing;
+pub mod trainer;
 
 pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, assert_send};
 pub use checkpoint::{Checkpoint, from_bytes, to_bytes};

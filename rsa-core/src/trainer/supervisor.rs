@@ -1,0 +1,83 @@
+//! The supervisor: the stand-in for the human, the only caller of `Env::manual_reset`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Env, EnvError, ResetCause, Rng};
+
+/// Configuration of the [`Supervisor`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SupervisorConfig {
+    /// Env steps the agent may stay irreversible before a manual reset (default: 50).
+    pub patience: u64,
+}
+
+impl Default for SupervisorConfig {
+    fn default() -> Self {
+        Self { patience: 50 }
+    }
+}
+
+/// Watches ground-truth irreversibility and performs, counts and reports manual resets.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Supervisor {
+    cfg: SupervisorConfig,
+    rng: Rng,
+    irreversible_for: u64,
+    manual_resets: u64,
+    by_cause: Vec<(String, u64)>,
+}
+
+impl Supervisor {
+    /// A supervisor drawing reset states from `rng`.
+    pub fn new(cfg: SupervisorConfig, rng: Rng) -> Self {
+        Self { cfg, rng, irreversible_for: 0, manual_resets: 0, by_cause: vec![] }
+    }
+
+    /// Manual resets performed so far (the initial placement is not counted).
+    pub fn manual_resets(&self) -> u64 {
+        self.manual_resets
+    }
+
+    /// Counts per cause, e.g. `[("irreversible", 3)]`.
+    pub fn by_cause(&self) -> &[(String, u64)] {
+        &self.by_cause
+    }
+
+    /// Decides after an env step whether the human must step in: the env has been irreversible for
+    /// `patience` steps, or the phase ended while irreversible.
+    pub fn needs_reset(&mut self, env: &dyn Env, phase_ended: bool) -> bool {
+        if env.is_irreversible() {
+            self.irreversible_for += 1;
+            self.irreversible_for >= self.cfg.patience || phase_ended
+        } else {
+            self.irreversible_for = 0;
+            false
+        }
+    }
+
+    /// Performs a manual reset; counts it unless it is the initial placement.
+    pub fn manual_reset(&mut self, env: &mut dyn Env, cause: &ResetCause) -> Result<(), EnvError> {
+        env.manual_reset(&mut self.rng)?;
+        self.irreversible_for = 0;
+        if *cause != ResetCause::Initial {
+            self.manual_resets += 1;
+            let key = cause_key(cause);
+            match self.by_cause.iter_mut().find(|(k, _)| *k == key) {
+                Some(e) => e.1 += 1,
+                None => self.by_cause.push((key, 1)),
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Short name of a cause for counters and logs.
+pub fn cause_key(cause: &ResetCause) -> String {
+    match cause {
+        ResetCause::Irreversible => "irreversible".into(),
+        ResetCause::PhysicsBlowUp => "physics_blow_up".into(),
+        ResetCause::AlgorithmRule(r) => format!("rule:{r}"),
+        ResetCause::Initial => "initial".into(),
+    }
+}
