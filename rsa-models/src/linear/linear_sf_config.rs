@@ -37,7 +37,8 @@ pub struct LinearSfConfig {
     pub input_indices: Option<Vec<usize>>,
     /// Feature map of the selected coordinates (default: `rbf_grid` 10 x 6 over `[0, 5] x [0, 3]`).
     pub features: FeatureMapConfig,
-    /// Ridge added to the (averaged) LSTD matrix (default: 1e-3).
+    /// Ridge added to the (averaged) LSTD matrix (default: 1e-6). Keep it small: the matrix's
+    /// eigenvalues scale like `(1 - gamma) x` a feature's share of the data, about 1e-4 and below.
     pub ridge: f64,
     /// Window or forgetting (default: window of 20000 transitions).
     pub memory: LstdMemory,
@@ -58,7 +59,7 @@ impl Default for LinearSfConfig {
                 centres: vec![10, 6],
                 ..RbfGridConfig::default()
             }),
-            ridge: 1e-3,
+            ridge: 1e-6,
             memory: LstdMemory::Window { len: 20_000 },
             solve_every: 1,
             shrink_to_mean: true,

@@ -1,0 +1,62 @@
+//! Every linear model and feature map passes the rsa-core conformance kit.
+
+use rsa_core::testing::{check_estimator, check_explorer, check_feature_map, check_successor_features};
+use rsa_core::{Explorer, ReachabilityEstimator, SuccessorFeatures};
+use rsa_models::linear::{
+    FeatureMapConfig, IdentityConfig, LinearRndConfig, LinearSfConfig, LogisticSieConfig, LstdMemory,
+    PairConfig, PolynomialConfig, RandomFourierConfig, RbfGridConfig,
+};
+
+#[test]
+fn logistic_sie_passes_the_kit() {
+    check_estimator(&|seed| {
+        Box::new(LogisticSieConfig::default().init(4, 2, seed).unwrap()) as Box<dyn ReachabilityEstimator>
+    })
+    .unwrap();
+    let rff = LogisticSieConfig {
+        features: FeatureMapConfig::RandomFourier(RandomFourierConfig { n_features: 64, lengthscale: 0.5 }),
+        ..LogisticSieConfig::default()
+    };
+    check_estimator(&|seed| Box::new(rff.init(3, 2, seed).unwrap()) as Box<dyn ReachabilityEstimator>)
+        .unwrap();
+}
+
+#[test]
+fn linear_sf_passes_the_kit() {
+    check_successor_features(&|seed| {
+        Box::new(LinearSfConfig::default().init(4, 2, seed).unwrap()) as Box<dyn SuccessorFeatures>
+    })
+    .unwrap();
+    let forgetting = LinearSfConfig {
+        input_indices: None,
+        features: FeatureMapConfig::RandomFourier(RandomFourierConfig { n_features: 32, lengthscale: 1.0 }),
+        memory: LstdMemory::Forgetting { factor: 0.9, batch_size: 32 },
+        ..LinearSfConfig::default()
+    };
+    check_successor_features(&|seed| {
+        Box::new(forgetting.init(3, 2, seed).unwrap()) as Box<dyn SuccessorFeatures>
+    })
+    .unwrap();
+}
+
+#[test]
+fn linear_rnd_passes_the_kit() {
+    check_explorer(&|seed| Box::new(LinearRndConfig::default().init(4, seed).unwrap()) as Box<dyn Explorer>)
+        .unwrap();
+}
+
+#[test]
+fn feature_maps_pass_the_kit() {
+    let maps = [
+        (FeatureMapConfig::RbfGrid(RbfGridConfig::default()), 2),
+        (FeatureMapConfig::RbfGrid(RbfGridConfig { normalize: false, ..RbfGridConfig::default() }), 2),
+        (FeatureMapConfig::RandomFourier(RandomFourierConfig::default()), 5),
+        (FeatureMapConfig::Polynomial(PolynomialConfig { degree: 3 }), 3),
+        (FeatureMapConfig::Identity(IdentityConfig::default()), 4),
+        (FeatureMapConfig::Pair(PairConfig::default()), 6),
+    ];
+    for (cfg, dim) in maps {
+        let map = cfg.init(dim, 1).unwrap();
+        check_feature_map(map.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", cfg.kind()));
+    }
+}
