@@ -92,8 +92,9 @@ fn closed_form(gamma: f64) -> [f64; 4] {
         for r in 0..4 {
             if r != c {
                 let f = m[r][c] / m[c][c];
-                for k in 0..5 {
-                    m[r][k] -= f * m[c][k];
+                let pivot_row = m[c];
+                for (v, p) in m[r].iter_mut().zip(pivot_row) {
+                    *v -= f * p;
                 }
             }
         }
@@ -163,7 +164,10 @@ fn singular_lstd_is_reported_and_recoverable() {
 }
 
 /// Random-policy transitions in the corner-trap room, with a manual reset after 30 stuck steps.
-fn trap_room_data(steps: usize) -> (Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>) {
+/// States, actions, phi, next states, next actions.
+type Transitions = (Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>);
+
+fn trap_room_data(steps: usize) -> Transitions {
     let mut env = PointRoom::new(PointRoomConfig::with_corner_trap()).unwrap();
     let mut rng = rsa_core::stream(0, "trap-room");
     env.manual_reset(&mut rng).unwrap();

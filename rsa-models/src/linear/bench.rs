@@ -39,6 +39,8 @@ pub struct LinearBenchReport {
     pub irls_fit_cold: Timing,
     /// `LinearSf::update` on a window (feature map, LSTD matrix build and LU solve).
     pub lstd_update: Timing,
+    /// The LSTD solve alone (`(A + ridge I) w = b` by LU at `d = 256`, plus its residual check).
+    pub lstd_solve: Timing,
     /// `LogisticSie::predict_cross`: candidate goals x reset-buffer states.
     pub score_candidates: Timing,
     /// Amortised cost per env step in microseconds if the SIE is refitted every
@@ -137,6 +139,10 @@ pub fn run(quick: bool) -> LinearBenchReport {
         let _ = sf.update(sb);
     });
 
+    let lstd_solve = time("lstd_solve", format!("d = {sd}"), reps.max(5), || {
+        let _ = sf.solve_now();
+    });
+
     let (n_s, n_g) = (256, 256);
     let states = &s[..n_s * 4];
     let goals = &g[..n_g * 2];
@@ -146,7 +152,7 @@ pub fn run(quick: bool) -> LinearBenchReport {
             warm.predict_cross(states, goals, &mut out);
         });
 
-    let (refit_interval_steps, sf_interval_steps, iteration_steps) = (1000, 100, 200);
+    let (refit_interval_steps, sf_interval_steps, iteration_steps) = (1000, 1000, 200);
     let amortised_us_per_step = 1e3
         * (irls_fit.median_ms / refit_interval_steps as f64
             + lstd_update.median_ms / sf_interval_steps as f64
@@ -157,6 +163,7 @@ pub fn run(quick: bool) -> LinearBenchReport {
         irls_fit,
         irls_fit_cold,
         lstd_update,
+        lstd_solve,
         score_candidates,
         amortised_us_per_step,
         refit_interval_steps,

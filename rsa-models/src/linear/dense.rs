@@ -30,6 +30,28 @@ pub(crate) fn gram(
     faer::linalg::matmul::matmul(out.as_mut(), acc, a.transpose(), b, alpha, par());
 }
 
+/// The lower triangle (diagonal included) of `out = a^T a` (or `out += ...` when `add`) for a
+/// row-major `a`; half the flops of [`gram`]. The strict upper triangle is left untouched.
+///
+/// # Shapes
+/// `a`: `n x p`, `out`: `p x p` (faer, column-major).
+pub(crate) fn gram_lower(a: &[f64], n: usize, p: usize, add: bool, out: &mut Mat<f64>) {
+    use faer::linalg::matmul::triangular::{BlockStructure, matmul};
+    let a = MatRef::from_row_major_slice(a, n, p);
+    let acc = if add { Accum::Add } else { Accum::Replace };
+    matmul(
+        out.as_mut(),
+        BlockStructure::TriangularLower,
+        acc,
+        a.transpose(),
+        BlockStructure::Rectangular,
+        a,
+        BlockStructure::Rectangular,
+        1.0,
+        par(),
+    );
+}
+
 /// Solves `(h + ridge I) X = rhs` for a symmetric positive definite `h` and several right-hand
 /// sides by Cholesky, without touching `h`.
 pub(crate) fn solve_spd_multi(

@@ -3,7 +3,7 @@
 use faer::Mat;
 use rsa_core::ModelError;
 
-use super::dense::{gram, solve_spd};
+use super::dense::{gram_lower, solve_spd};
 use super::util::sigmoid;
 
 /// What one IRLS run did.
@@ -88,7 +88,7 @@ pub(crate) fn irls(
                     xw[r * d + k] = si * xv;
                 }
             }
-            gram(&xw[..block * d], &xw[..block * d], block, d, d, 1.0, start > 0, &mut h);
+            gram_lower(&xw[..block * d], block, d, start > 0, &mut h);
         }
         grad_max = grad.iter().fold(0.0f64, |m, g| m.max(g.abs()));
         if n == 0 {

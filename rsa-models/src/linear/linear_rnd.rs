@@ -220,7 +220,7 @@ impl Explorer for LinearRnd {
         self.state.updates += 1;
         let mut stats =
             Stats::new().with("losses/rnd_error", errs.iter().map(|&e| f64::from(e)).sum::<f64>() / n as f64);
-        if (self.state.updates - 1) % self.config.solve_every as u64 == 0 {
+        if (self.state.updates - 1).is_multiple_of(self.config.solve_every as u64) {
             let w = solve_spd_multi("RND predictor", &g, self.config.ridge, &cmat)?;
             for r in 0..d {
                 for c in 0..k {

@@ -228,6 +228,7 @@ impl SuccessorFeatures for LinearSf {
         let (x, dx) = buf.split_at_mut(n * d);
         let mut b_phi = vec![0.0; d];
         let mut b_c = vec![0.0; d];
+        let inv_n = 1.0 / n as f64;
         for i in 0..n {
             let disc = gamma * (1.0 - f64::from(batch.dones[i]));
             let phi = f64::from(batch.phi[i]);
@@ -235,8 +236,8 @@ impl SuccessorFeatures for LinearSf {
                 let fv = f64::from(f_now[i * d + k]);
                 x[i * d + k] = fv;
                 dx[i * d + k] = fv - disc * f64::from(f_next[i * d + k]);
-                b_phi[k] += fv * phi / n as f64;
-                b_c[k] += fv * (1.0 - disc) / n as f64;
+                b_phi[k] += fv * phi * inv_n;
+                b_c[k] += fv * (1.0 - disc) * inv_n;
             }
         }
         let mut a_batch = Mat::<f64>::zeros(d, d);
@@ -262,7 +263,7 @@ impl SuccessorFeatures for LinearSf {
         s.phi_mean = keep * s.phi_mean + (1.0 - keep) * phi_mean;
         s.has_stats = true;
         let mut stats = Stats::new().with("charts/sf_phi_mean", phi_mean);
-        if (self.state.updates - 1) % self.config.solve_every as u64 == 0 {
+        if (self.state.updates - 1).is_multiple_of(self.config.solve_every as u64) {
             self.solve()?;
             stats.set("charts/sf_solve", 1.0);
         } else {

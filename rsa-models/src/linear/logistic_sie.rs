@@ -204,7 +204,7 @@ impl ReachabilityEstimator for LogisticSie {
         assert_eq!(data.goals.len(), n * gd, "fit: goals must be n x {gd}");
         assert_eq!(data.labels.len(), n, "fit: labels must be n");
         self.state.fit_calls += 1;
-        if (self.state.fit_calls - 1) % self.config.refit_every as u64 != 0 {
+        if !(self.state.fit_calls - 1).is_multiple_of(self.config.refit_every as u64) {
             return Ok(Stats::new().with("charts/sie_refit", 0.0));
         }
         if n == 0 {

@@ -59,7 +59,7 @@ impl FeatureMap for Polynomial {
         self.input_dim
     }
     fn output_dim(&self) -> usize {
-        if self.input_dim == 0 { 1 } else { self.exponents.len() / self.input_dim }
+        self.exponents.len().checked_div(self.input_dim).unwrap_or(1)
     }
     #[track_caller]
     fn map(&self, inputs: &[f32], out: &mut [f32]) {

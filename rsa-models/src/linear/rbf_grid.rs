@@ -72,8 +72,8 @@ impl RbfGrid {
                 // Far outside the box every factor underflows: fall back to the nearest centre.
                 out.iter_mut().for_each(|o| *o = 0.0);
                 let mut j = 0;
-                for d in 0..dims {
-                    let k = ((x[d] - self.low[d]) / self.spacing[d]).floor();
+                for (d, &xd) in x.iter().enumerate().take(dims) {
+                    let k = ((xd - self.low[d]) / self.spacing[d]).floor();
                     let k =
                         if k.is_finite() { k.clamp(0.0, (self.centres[d] - 1) as f32) as usize } else { 0 };
                     j = j * self.centres[d] + k;
