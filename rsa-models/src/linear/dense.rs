@@ -35,7 +35,13 @@ pub(crate) fn gram(
 ///
 /// # Shapes
 /// `a`: `n x p`, `out`: `p x p` (faer, column-major).
-pub(crate) fn gram_lower(a: &[f64], n: usize, p: usize, add: bool, out: &mut Mat<f64>) {
+pub(crate) fn gram_lower<T: faer::traits::RealField + Copy>(
+    a: &[T],
+    n: usize,
+    p: usize,
+    add: bool,
+    out: &mut Mat<T>,
+) {
     use faer::linalg::matmul::triangular::{BlockStructure, matmul};
     let a = MatRef::from_row_major_slice(a, n, p);
     let acc = if add { Accum::Add } else { Accum::Replace };
@@ -47,7 +53,7 @@ pub(crate) fn gram_lower(a: &[f64], n: usize, p: usize, add: bool, out: &mut Mat
         BlockStructure::Rectangular,
         a,
         BlockStructure::Rectangular,
-        1.0,
+        T::one_impl(),
         par(),
     );
 }

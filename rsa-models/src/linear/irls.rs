@@ -33,9 +33,9 @@ fn objective(eta: &[f64], y: &[f64], w: &[f64], l2: f64, beta: &[f64]) -> f64 {
     data + 0.5 * l2 * beta.iter().map(|b| b * b).sum::<f64>()
 }
 
-fn linear(x: &[f64], d: usize, beta: &[f64], eta: &mut [f64]) {
+fn linear(x: &[f32], d: usize, beta: &[f64], eta: &mut [f64]) {
     for (row, e) in x.chunks_exact(d).zip(eta.iter_mut()) {
-        *e = row.iter().zip(beta).map(|(a, b)| a * b).sum();
+        *e = row.iter().zip(beta).map(|(&a, b)| f64::from(a) * b).sum();
     }
 }
 
@@ -44,10 +44,11 @@ fn linear(x: &[f64], d: usize, beta: &[f64], eta: &mut [f64]) {
 /// unchanged.
 ///
 /// # Shapes
-/// `x`: `n x d` row-major, `y`, `w`: `n`, `beta`: `d`.
+/// `x`: `n x d` row-major (features as mapped, in f32; all arithmetic on them is f64 except the
+/// Hessian), `y`, `w`: `n`, `beta`: `d`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn irls(
-    x: &[f64],
+    x: &[f32],
     y: &[f64],
     w: &[f64],
     d: usize,
@@ -64,7 +65,10 @@ pub(crate) fn irls(
     let mut eta = vec![0.0; n];
     let mut eta_new = vec![0.0; n];
     let mut grad = vec![0.0; d];
-    let mut xw = vec![0.0; BLOCK.min(n.max(1)) * d];
+    // The Hessian is only a search direction: it is accumulated in f32 (twice the gemm speed),
+    // while the gradient, objective and line search stay in f64, so the fixed point is exact.
+    let mut xw = vec![0f32; BLOCK.min(n.max(1)) * d];
+    let mut h32 = Mat::<f32>::zeros(d, d);
     let mut h = Mat::<f64>::zeros(d, d);
     linear(x, d, &b, &mut eta);
     let mut obj = objective(&eta, y, w, l2, &b);
@@ -84,15 +88,22 @@ pub(crate) fn irls(
                 let gi = w[i] * (p - y[i]);
                 let si = (w[i] * p * (1.0 - p)).sqrt();
                 for (k, (g, &xv)) in grad.iter_mut().zip(xi).enumerate() {
+                    let xv = f64::from(xv);
                     *g += gi * xv;
-                    xw[r * d + k] = si * xv;
+                    xw[r * d + k] = (si * xv) as f32;
                 }
             }
-            gram_lower(&xw[..block * d], block, d, start > 0, &mut h);
+            gram_lower(&xw[..block * d], block, d, start > 0, &mut h32);
+        }
+        for j in 0..d {
+            for i in j..d {
+                h[(i, j)] = f64::from(h32[(i, j)]);
+            }
         }
         grad_max = grad.iter().fold(0.0f64, |m, g| m.max(g.abs()));
         if n == 0 {
             h.fill(0.0);
+            h32.fill(0.0);
         }
         let step = solve_spd("irls hessian", &mut h, l2, &grad)?;
         // Armijo backtracking on the objective.

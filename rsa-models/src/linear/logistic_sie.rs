@@ -49,6 +49,7 @@ pub struct LogisticSie {
     feats: Scratch<f32>,
     cross: Scratch<f32>,
     scores: Scratch<f64>,
+    design: Scratch<f32>,
 }
 
 impl std::fmt::Debug for LogisticSie {
@@ -85,6 +86,7 @@ impl LogisticSie {
             feats: Scratch::default(),
             cross: Scratch::default(),
             scores: Scratch::default(),
+            design: Scratch::default(),
         })
     }
 
@@ -219,22 +221,15 @@ impl ReachabilityEstimator for LogisticSie {
                 value: f64::from(data.labels[i]),
             });
         }
-        // Features in f64, mapped in chunks.
-        let mut x = vec![0f64; n * d];
-        let mut feats = std::mem::take(&mut self.feats);
+        // Features, mapped in chunks into a design matrix kept between fits (never cloned).
+        let mut design = std::mem::take(&mut self.design);
+        let x = design.get(n * d);
         for start in (0..n).step_by(CHUNK) {
             let m = CHUNK.min(n - start);
-            let f = feats.get(m * d);
-            self.features_of(
-                &data.states[start * sd..(start + m) * sd],
-                &data.goals[start * gd..(start + m) * gd],
-                f,
-            );
-            for (xv, &fv) in x[start * d..(start + m) * d].iter_mut().zip(f.iter()) {
-                *xv = f64::from(fv);
-            }
+            let (s_chunk, g_chunk) =
+                (&data.states[start * sd..(start + m) * sd], &data.goals[start * gd..(start + m) * gd]);
+            self.features_of(s_chunk, g_chunk, &mut x[start * d..(start + m) * d]);
         }
-        self.feats = feats;
         let y: Vec<f64> = data.labels.iter().map(|&l| f64::from(l)).collect();
         let positives: f64 = y.iter().sum();
         let w: Vec<f64> = if self.config.class_balance && positives > 0.0 && positives < n as f64 {
@@ -244,7 +239,9 @@ impl ReachabilityEstimator for LogisticSie {
             vec![1.0; n]
         };
         let c = &self.config;
-        let report = irls(&x, &y, &w, d, c.l2, c.max_iter, c.tol, &mut self.state.beta)?;
+        let report = irls(x, &y, &w, d, c.l2, c.max_iter, c.tol, &mut self.state.beta);
+        self.design = design;
+        let report = report?;
         self.state.refits += 1;
         Ok(Stats::new()
             .with("charts/sie_refit", 1.0)
