@@ -39,6 +39,7 @@ fn recovers_generating_weights() {
     let mut sie = identity_sie(1e-3, 1e-10);
     let stats = sie.fit(PairBatch { n: y.len(), states: &s, goals: &g, labels: &y }).unwrap();
     assert_eq!(stats.get("charts/sie_converged"), Some(1.0));
+    println!("recovered {:?}", sie.weights());
     for (b, t) in sie.weights().iter().zip(&BETA) {
         assert!((b - t).abs() < 0.12, "weights {:?} vs {:?}", sie.weights(), BETA);
     }
@@ -82,6 +83,8 @@ fn matches_scikit_learn() {
         String::from_utf8_lossy(&out.stdout).split_whitespace().map(|v| v.parse().unwrap()).collect();
     std::fs::remove_dir_all(&dir).ok();
     assert_eq!(reference.len(), 5);
+    let gap = sie.weights().iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    println!("max |beta - beta_sklearn| = {gap:.2e}");
     for (a, b) in sie.weights().iter().zip(&reference) {
         assert!((a - b).abs() < 1e-5, "ours {:?} vs sklearn {:?}", sie.weights(), reference);
     }
@@ -113,6 +116,7 @@ fn calibrated_on_held_out_data() {
             }
         }
     }
+    println!("held-out expected calibration error {ece:.4}");
     assert!(ece < 0.02, "expected calibration error {ece}");
 }
 
@@ -163,12 +167,14 @@ fn default_features_separate_reachable_pairs_in_the_i_maze() {
     let mut p = vec![0.0; hy.len()];
     sie.predict(&hs, &hg, &mut p);
     let acc = p.iter().zip(&hy).filter(|(p, y)| (**p > 0.5) == (**y > 0.5)).count() as f64 / hy.len() as f64;
+    println!("I-maze held-out accuracy {acc:.4}");
     assert!(acc > 0.93, "held-out accuracy {acc}");
     // Across the wall: bottom-left to top-left is 4 cells apart (via the stem), although only 2 m.
     let mut q = [0.0f32];
     sie.predict(&[0.5, 0.5, 0.0, 0.0], &[0.5, 2.5], &mut q);
     let mut near = [0.0f32];
     sie.predict(&[0.5, 0.5, 0.0, 0.0], &[1.5, 0.5], &mut near);
+    println!("I(bottom-left, top-left) = {}, I(bottom-left, next cell) = {}", q[0], near[0]);
     assert!(q[0] < 0.2 && near[0] > 0.8, "across wall {} vs along row {}", q[0], near[0]);
 }
 

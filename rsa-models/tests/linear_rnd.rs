@@ -20,6 +20,7 @@ fn bonus_on_unvisited_regions_exceeds_visited() {
     rnd.bonus(&seen, &mut bs);
     rnd.bonus(&unseen, &mut bu);
     let (ms, mu) = (bs.iter().sum::<f32>() / 1000.0, bu.iter().sum::<f32>() / 1000.0);
+    println!("mean bonus: visited {ms}, unvisited {mu}");
     assert!(mu > 5.0 * ms, "unvisited {mu} vs visited {ms}");
     // Far from the data (x in [4, 5]) is more novel than the data's edge.
     let far = points(500, 4.0, 5.0, &mut rng);

@@ -203,7 +203,7 @@ fn psi_in_the_trap_is_far_below_psi_in_the_open() {
         features: FeatureMapConfig::RbfGrid(RbfGridConfig {
             low: vec![0.0, 0.0],
             high: vec![1.0, 1.0],
-            centres: vec![8, 8],
+            centres: vec![12, 12],
             ..RbfGridConfig::default()
         }),
         memory: LstdMemory::Window { len: n },

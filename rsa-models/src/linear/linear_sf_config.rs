@@ -27,7 +27,8 @@ pub enum LstdMemory {
 }
 
 /// Parameters of [`LinearSf`]. Defaults suit the point maze: features are normalised RBFs of the
-/// position `(x, y)` (state indices 0 and 1) on a 10 x 6 grid over the 5 x 3 m interior.
+/// position `(x, y)` (state indices 0 and 1) on a 20 x 12 grid (0.25 m spacing, 240 features) over
+/// the 5 x 3 m interior, fine enough to resolve the 0.6 m trap pits.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LinearSfConfig {
@@ -35,10 +36,11 @@ pub struct LinearSfConfig {
     pub gamma: f64,
     /// Coordinates of `[s, a]` fed to the feature map; `None` = all (default: `[0, 1]`).
     pub input_indices: Option<Vec<usize>>,
-    /// Feature map of the selected coordinates (default: `rbf_grid` 10 x 6 over `[0, 5] x [0, 3]`).
+    /// Feature map of the selected coordinates (default: `rbf_grid` 20 x 12 over `[0, 5] x [0, 3]`).
     pub features: FeatureMapConfig,
-    /// Ridge added to the (averaged) LSTD matrix (default: 1e-6). Keep it small: the matrix's
-    /// eigenvalues scale like `(1 - gamma) x` a feature's share of the data, about 1e-4 and below.
+    /// Ridge added to the (averaged) LSTD matrix (default: 1e-8). Keep it small: the matrix's
+    /// eigenvalues scale like `(1 - gamma) x` a feature's share of the data (1e-5 for a rarely
+    /// visited trap cell at gamma 0.99), and a larger ridge pulls such cells back to `psi_bar`.
     pub ridge: f64,
     /// Window or forgetting (default: window of 20000 transitions).
     pub memory: LstdMemory,
@@ -59,7 +61,7 @@ impl Default for LinearSfConfig {
                 centres: vec![10, 6],
                 ..RbfGridConfig::default()
             }),
-            ridge: 1e-6,
+            ridge: 1e-8,
             memory: LstdMemory::Window { len: 20_000 },
             solve_every: 1,
             shrink_to_mean: true,
