@@ -4,6 +4,7 @@
 //! `rsa-envs-bullet`, the registry and config in `rsa-plugins`, the CLI in the `rsa` facade.
 
 mod agent;
+pub mod algorithms;
 pub mod builtin;
 mod checkpoint;
 mod data_request;
@@ -18,6 +19,7 @@ mod rng;
 mod spec;
 mod stats;
 mod successor_features;
+mod task_info;
 #[cfg(feature = "testing")]
 pub mod testing;
 pub mod trainer;
@@ -36,6 +38,7 @@ pub use rng::{Rng, normal, stream, uniform};
 pub use spec::{EnvSpec, SuccessCriterion, l2, quat_angle};
 pub use stats::Stats;
 pub use successor_features::{SfBatch, SuccessorFeatures};
+pub use task_info::TaskInfo;
 
 /// The names most users need.
 pub mod prelude {

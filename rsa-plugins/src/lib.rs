@@ -1,1 +1,21 @@
-//! rsa-plugins: the experiment config schema and the plugin registry.
+//! rsa-plugins: the experiment config schema and the plugin registry (name -> constructor) with
+//! every built-in plugin pre-registered.
+//!
+//! A user plugin is a config struct implementing [`PluginConfig`] and a constructor:
+//! ```ignore
+//! registry.add_explorer::<MyConfig>("my-explorer", "what it does", |cfg, ctx| Ok(Box::new(My::new(cfg, ctx.spec))))?;
+//! ```
+//! then `[explorer] kind = "my-explorer"` in the TOML selects it.
+
+mod builtin;
+mod config;
+mod error;
+mod experiment;
+mod registry;
+
+pub use config::{DEFAULT_CONFIG, ExperimentConfig, PluginSection, apply_override};
+pub use error::{PluginError, closest};
+pub use experiment::Experiment;
+pub use registry::{
+    BuildContext, PluginConfig, PluginKind, PluginSpec, Registry, merge_tables, parse_params,
+};

@@ -15,7 +15,8 @@ pub struct Transition<'a> {
     pub action: &'a [f32],
     /// Reward as stored (used when no relabelling happens).
     pub reward: f32,
-    /// Goal-independent part of the reward (penalties), kept on relabelling.
+    /// Goal-independent part of the reward (penalties), kept on relabelling; a transition with a
+    /// non-zero extra reward also keeps its `done` flag when relabelled.
     pub extra_reward: f32,
     /// Next state `s'`.
     pub next_state: &'a [f32],
@@ -184,13 +185,28 @@ impl ReplayBuffer {
                 out.goals[row * d.goal..(row + 1) * d.goal].copy_from_slice(g);
                 let (r, done) = reward.evaluate(ag, g);
                 out.rewards[row] = r + self.extra[i];
-                out.dones[row] = done;
+                // A penalised transition (non-zero extra reward) keeps its own terminal flag: its
+                // ending does not depend on the goal (e.g. RSA's abort penalty).
+                let hard = if self.extra[i] != 0.0 { self.dones[i] } else { 0.0 };
+                out.dones[row] = done.max(hard);
             }
         }
     }
 
     fn slot(&self, abs: u64) -> usize {
         (abs % self.capacity as u64) as usize
+    }
+
+    /// Copies the `out.n` most recent transitions (oldest first, as stored, no relabelling) into
+    /// `out`; returns how many were available (rows beyond that are left untouched).
+    pub fn recent(&self, out: &mut TransitionBatch) -> usize {
+        let n = (out.n as u64).min(self.total.min(self.capacity as u64));
+        let first = self.total - n;
+        let none = GoalReward::sparse(crate::SuccessCriterion::L2 { eps: 0.0 });
+        for (row, abs) in (first..self.total).enumerate() {
+            self.copy_row(abs, None, &none, row, out);
+        }
+        n as usize
     }
 
     /// The state of the `back`-th most recent transition (0 = newest).

@@ -1,0 +1,43 @@
+# rsa — one-command set-up, demo and tests. `make demo` and `make test` install what is missing.
+SHELL := /bin/bash
+CARGO ?= cargo
+APT_PACKAGES := libbullet-dev libclang-dev pkg-config valgrind
+DEMO_ARGS ?=
+
+.PHONY: deps build demo test fmt lint unit valgrind bench clean
+
+## Installs the system packages (Debian) and Python cross-check packages that are absent.
+deps:
+	@missing=""; for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+	@python3 -c "import numpy, sklearn" 2>/dev/null || \
+	  (python3 -m pip install -q numpy scikit-learn 2>/dev/null && echo "installed numpy, scikit-learn") || \
+	  echo "note: numpy/scikit-learn unavailable; the Python cross-check tests will skip"
+
+build: deps
+	$(CARGO) build --release --locked
+
+## Trains RSA on PointIMaze-Trap from the embedded default config.
+demo: build
+	./target/release/rsa train $(DEMO_ARGS)
+
+fmt:
+	$(CARGO) fmt --all -- --check
+
+lint:
+	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
+
+unit:
+	$(CARGO) test --workspace --release --locked
+
+## Format, lint, and every test of the workspace (release profile: the learning tests need it).
+test: deps fmt lint unit
+
+clean:
+	$(CARGO) clean

@@ -1,0 +1,8 @@
+//! Reset-free algorithms built from the core traits, and the parts they share.
+
+mod goal_policy;
+mod random_goals;
+pub mod rsa;
+
+pub use goal_policy::{GoalPolicy, GoalPolicyConfig};
+pub use random_goals::{RandomGoals, RandomGoalsConfig};

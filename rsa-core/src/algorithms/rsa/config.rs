@@ -1,0 +1,167 @@
+//! RSA's configuration: the paper's thresholds and horizons plus our documented decisions.
+
+use serde::{Deserialize, Serialize};
+
+use crate::algorithms::GoalPolicyConfig;
+use crate::{Error, Relabel};
+
+/// The irreversibility threshold `lambda3` of Alg. 1 line 18.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
+pub enum AbortThreshold {
+    /// Abort when `psi(s, a) <= value`.
+    Absolute {
+        /// The threshold.
+        value: f32,
+    },
+    /// Abort when `psi(s, a) <= fraction * q`, `q` a running quantile of `psi` on the reset
+    /// buffer (the scale of `psi` depends on the task).
+    Relative {
+        /// Fraction of the quantile (default: 0.1).
+        fraction: f32,
+        /// Which quantile (default: 0.5, the median).
+        quantile: f32,
+    },
+}
+
+/// Configuration of [`Rsa`](super::Rsa). Defaults are for the point maze.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RsaConfig {
+    /// Lower edge of the informative band (default: 0.2).
+    pub lambda1: f32,
+    /// Upper edge of the informative band (default: 0.8).
+    pub lambda2: f32,
+    /// Irreversibility threshold (default: relative, 0.1 x running median of psi).
+    pub lambda3: AbortThreshold,
+    /// Forward phase horizon `T_forward` (default: 100).
+    pub t_forward: u64,
+    /// Reset phase horizon `T_reset` (default: 100).
+    pub t_reset: u64,
+    /// Capacity of the reservoir of achieved goals `G` (default: 1024).
+    pub candidate_capacity: usize,
+    /// Candidates scored per goal selection, drawn from the reservoir (default: 128).
+    pub candidates_scored: usize,
+    /// Goals from the task's distribution added to each scoring round (default: 32).
+    pub task_goals_scored: usize,
+    /// States from `B_r` averaged in the Eq. 1 score (default: 64).
+    pub score_states: usize,
+    /// Reward penalty of an aborted forward action and of reset actions judged irreversible
+    /// (default: 5.0).
+    pub penalty: f32,
+    /// Env steps before `psi` may abort anything (default: 2000).
+    pub sf_warmup: u64,
+    /// Env steps between SF trainings (default: 1 for minibatch models; window models refit
+    /// at `sf_refit_every`).
+    pub sf_train_every: u64,
+    /// Env steps between window refits of SF models that ask for a window (default: 500).
+    pub sf_refit_every: u64,
+    /// Env steps between re-estimates of the psi quantile (default: 500).
+    pub psi_quantile_every: u64,
+    /// Capacity of the labelled `(s, g, e)` set `B_f` for `I` (default: 50000).
+    pub sie_capacity: usize,
+    /// Env steps between SIE trainings (default: 1 for minibatch models).
+    pub sie_train_every: u64,
+    /// Env steps between window refits of SIE models that ask for a window (default: 500).
+    pub sie_refit_every: u64,
+    /// Labelled pairs before the SIE is first trained (default: 500).
+    pub sie_warmup: usize,
+    /// Scale of the explorer bonus in the reset reward (default: 1.0).
+    pub bonus_scale: f32,
+    /// Ablation switch: with `false`, goals and initial states are drawn uniformly (RSA w/o SIE).
+    pub use_sie: bool,
+    /// Ablation switch: with `false`, no abort and no penalty (RSA w/o SF).
+    pub use_sf: bool,
+    /// Forward policy buffer and updates (HER future, k = 4).
+    pub forward: GoalPolicyConfig,
+    /// Reset policy buffer and updates (no relabelling: its reward is not goal-based).
+    pub reset: GoalPolicyConfig,
+}
+
+impl Default for RsaConfig {
+    fn default() -> Self {
+        Self {
+            lambda1: 0.2,
+            lambda2: 0.8,
+            lambda3: AbortThreshold::Relative { fraction: 0.1, quantile: 0.5 },
+            t_forward: 100,
+            t_reset: 100,
+            candidate_capacity: 1024,
+            candidates_scored: 128,
+            task_goals_scored: 32,
+            score_states: 64,
+            penalty: 5.0,
+            sf_warmup: 2000,
+            sf_train_every: 1,
+            sf_refit_every: 500,
+            psi_quantile_every: 500,
+            sie_capacity: 50_000,
+            sie_train_every: 1,
+            sie_refit_every: 500,
+            sie_warmup: 500,
+            bonus_scale: 1.0,
+            use_sie: true,
+            use_sf: true,
+            forward: GoalPolicyConfig::default(),
+            reset: GoalPolicyConfig { relabel: Relabel::None, ..GoalPolicyConfig::default() },
+        }
+    }
+}
+
+impl RsaConfig {
+    /// Range checks; errors name the field (under `section`) and the allowed values.
+    pub fn validate(&self, section: &str) -> Result<(), Error> {
+        let bad = |f: &str, v: String, allowed: &str| {
+            Err(Error::Config { field: format!("{section}.{f}"), value: v, allowed: allowed.into() })
+        };
+        if !(0.0 <= self.lambda1 && self.lambda1 < self.lambda2 && self.lambda2 <= 1.0) {
+            return bad(
+                "lambda1",
+                format!("{} (lambda2 = {})", self.lambda1, self.lambda2),
+                "0 <= lambda1 < lambda2 <= 1",
+            );
+        }
+        match self.lambda3 {
+            AbortThreshold::Absolute { value } if !value.is_finite() => {
+                return bad("lambda3.value", value.to_string(), "a finite number");
+            }
+            AbortThreshold::Relative { fraction, quantile } => {
+                if !(fraction.is_finite() && fraction >= 0.0) {
+                    return bad("lambda3.fraction", fraction.to_string(), "a number >= 0");
+                }
+                if !(0.0..=1.0).contains(&quantile) {
+                    return bad("lambda3.quantile", quantile.to_string(), "a number in [0, 1]");
+                }
+            }
+            _ => {}
+        }
+        for (f, v) in [
+            ("t_forward", self.t_forward),
+            ("t_reset", self.t_reset),
+            ("sf_train_every", self.sf_train_every),
+            ("sf_refit_every", self.sf_refit_every),
+            ("psi_quantile_every", self.psi_quantile_every),
+            ("sie_train_every", self.sie_train_every),
+            ("sie_refit_every", self.sie_refit_every),
+        ] {
+            if v == 0 {
+                return bad(f, "0".into(), "a positive integer");
+            }
+        }
+        for (f, v) in [
+            ("candidate_capacity", self.candidate_capacity),
+            ("candidates_scored", self.candidates_scored),
+            ("score_states", self.score_states),
+            ("sie_capacity", self.sie_capacity),
+        ] {
+            if v == 0 {
+                return bad(f, "0".into(), "a positive integer");
+            }
+        }
+        if !(self.penalty.is_finite() && self.penalty >= 0.0) {
+            return bad("penalty", self.penalty.to_string(), "a number >= 0");
+        }
+        self.forward.validate(&format!("{section}.forward"))?;
+        self.reset.validate(&format!("{section}.reset"))
+    }
+}

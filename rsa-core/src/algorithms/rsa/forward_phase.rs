@@ -1,0 +1,100 @@
+//! The forward phase (Alg. 1 lines 16-25): the forward policy pursues `g_k`; an action whose
+//! `psi` falls to `lambda3` aborts the phase with a penalty; the rollout's states are labelled
+//! for `I` at its end (Eq. 3).
+
+use super::{AbortThreshold, Outcome, Rsa};
+use crate::{AgentEvent, Error, Observation, Phase, Stats, StepRecord, Transition};
+
+impl Rsa {
+    /// The `lambda3` in force, or `None` while `psi` is not trusted yet (warm-up, ablation).
+    pub(super) fn lambda3(&self) -> Option<f32> {
+        if !self.cfg.use_sf || self.cur.env_steps < self.cfg.sf_warmup {
+            return None;
+        }
+        match self.cfg.lambda3 {
+            AbortThreshold::Absolute { value } => Some(value),
+            AbortThreshold::Relative { fraction, .. } => self.cur.psi_ref.map(|q| fraction * q),
+        }
+    }
+
+    /// `psi(s, a) <= lambda3`?
+    pub(super) fn judged_irreversible(&mut self, state: &[f32], action: &[f32]) -> Result<bool, Error> {
+        let Some(lambda3) = self.lambda3() else { return Ok(false) };
+        let mut psi = [0.0];
+        self.psi.predict(state, action, &mut psi);
+        Ok(psi[0] <= lambda3)
+    }
+
+    /// Lines 18-19. Returns true when the forward phase was aborted: the penalised action is
+    /// recorded for `pi_f` as a terminal transition that was never executed (the surrogate
+    /// forward reward), the rollout is labelled as a failure, and control goes to the reset policy.
+    pub(super) fn abort_if_irreversible(&mut self, obs: &Observation, action: &[f32]) -> Result<bool, Error> {
+        let Some(lambda3) = self.lambda3() else { return Ok(false) };
+        let mut psi = [0.0];
+        self.psi.predict(&obs.state, action, &mut psi);
+        if psi[0] > lambda3 {
+            return Ok(false);
+        }
+        let step_reward = self.pi_f.reward().step_reward;
+        self.pi_f.record(&Transition {
+            state: &obs.state,
+            action,
+            reward: step_reward - self.cfg.penalty,
+            extra_reward: -self.cfg.penalty,
+            next_state: &obs.state,
+            goal: &self.cur.g_k,
+            next_achieved: &obs.achieved_goal,
+            done: true,
+        });
+        self.cur.pending.push(AgentEvent::Abort { psi: psi[0], lambda3 });
+        self.end_forward(Outcome::Aborted, &obs.achieved_goal);
+        self.switch(Phase::Reset, "abort");
+        Ok(true)
+    }
+
+    /// Lines 21-24: the forward transition into `B_f`, the update of `pi_f`; ends the phase on
+    /// success or at `T_forward`.
+    pub(super) fn forward_step(&mut self, step: &StepRecord<'_>) -> Result<Stats, Error> {
+        let (reward, done) = self.pi_f.reward().evaluate(&step.next_obs.achieved_goal, &self.cur.g_k);
+        self.pi_f.record(&Transition {
+            state: &step.obs.state,
+            action: step.action,
+            reward,
+            extra_reward: 0.0,
+            next_state: &step.next_obs.state,
+            goal: &self.cur.g_k,
+            next_achieved: &step.next_obs.achieved_goal,
+            done: done > 0.0,
+        });
+        self.cur.rollout.extend_from_slice(&step.obs.state);
+        self.cur.t += 1;
+        let stats = self.pi_f.train_step()?;
+        let ended = if done > 0.0 {
+            Some((Outcome::Reached, "success"))
+        } else if self.cur.t >= self.cfg.t_forward {
+            Some((Outcome::Failed { final_achieved: step.next_obs.achieved_goal.clone() }, "t_forward"))
+        } else {
+            None
+        };
+        if let Some((outcome, reason)) = ended {
+            self.end_forward(outcome, &step.next_obs.achieved_goal);
+            self.switch(Phase::Reset, reason);
+            self.begin_iteration(&step.next_obs.state);
+        }
+        Ok(stats)
+    }
+
+    /// End of a forward rollout: Eq. 3 labels `e = 1` for every `(s_t, g_k)` of a rollout that
+    /// reached `g_k`, else 0; the final achieved goal joins the candidate set `G`.
+    pub(super) fn end_forward(&mut self, outcome: Outcome, final_achieved: &[f32]) {
+        let sd = self.task.spec.state_dim;
+        let e = if outcome == Outcome::Reached { 1.0 } else { 0.0 };
+        for s in self.cur.rollout.chunks_exact(sd) {
+            self.b_f.push(s, &self.cur.g_k, e);
+        }
+        self.cur.rollout.clear();
+        self.candidates.offer(final_achieved, &mut self.rng);
+        self.pi_f.end_rollout();
+        self.cur.last = Some(outcome);
+    }
+}

@@ -1,0 +1,304 @@
+//! RSA (Robust and Scalable Autonomous RL), Algorithm 1 of the paper, as an [`Agent`].
+//!
+//! One iteration k: pick `g_k` with `get_informative_goal` (Eq. 1, [`goals`]); run the reset
+//! policy until `lambda1 <= I(s_t, g_k) <= lambda2` (Eq. 2) or `T_reset` ([`reset_phase`]); run
+//! the forward policy until success, `T_forward`, or the abort `psi(s_t, a_t) <= lambda3`
+//! ([`forward_phase`]); label the rollout for `I` (Eq. 3) and train `psi` by TD (Eq. 4,
+//! [`training`]). The trainer drives this one env step at a time through [`Agent::act`] and
+//! [`Agent::observe`]. See `README.md` beside this file for the map from code to paper.
+
+mod candidates;
+mod config;
+mod forward_phase;
+mod goals;
+mod labels;
+mod reset_phase;
+mod training;
+
+pub use candidates::Candidates;
+pub use config::{AbortThreshold, RsaConfig};
+pub use labels::LabelledPairs;
+
+use serde::{Deserialize, Serialize};
+
+use super::GoalPolicy;
+use crate::{
+    ActMode, Agent, AgentEvent, Error, Explorer, Feedback, GoalReward, Learner, Observation, Phase,
+    ReachabilityEstimator, ReplayBuffer, ResetCause, Rng, StepRecord, SuccessorFeatures, TaskInfo,
+    TransitionDims, from_bytes, stream, to_bytes,
+};
+
+/// The pluggable parts of RSA.
+pub struct RsaParts {
+    /// `pi_f(a | s, g)`.
+    pub forward: Box<dyn Learner>,
+    /// `pi_r(a | s, g)`.
+    pub reset: Box<dyn Learner>,
+    /// `I(s, g)`.
+    pub estimator: Box<dyn ReachabilityEstimator>,
+    /// `psi^{pi_r}(s, a)`.
+    pub successor_features: Box<dyn SuccessorFeatures>,
+    /// The reset policy's intrinsic reward.
+    pub explorer: Box<dyn Explorer>,
+}
+
+/// How the last forward rollout ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+enum Outcome {
+    /// Reached `g_k`.
+    Reached,
+    /// Ran out of `T_forward`, ending at this achieved goal.
+    Failed { final_achieved: Vec<f32> },
+    /// Aborted by `psi`, or ended by a manual reset.
+    Aborted,
+}
+
+/// The loop state that is not a model: phase, goal, counters.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Cursor {
+    phase: Phase,
+    g_k: Vec<f32>,
+    k: u64,
+    /// Env steps in the current phase.
+    t: u64,
+    env_steps: u64,
+    /// States of the running forward rollout (labelled for `I` at its end).
+    rollout: Vec<f32>,
+    last: Option<Outcome>,
+    /// Running quantile of psi on `B_r` (for the relative `lambda3`).
+    psi_ref: Option<f32>,
+    /// Ablation without SIE: the reset phase's drawn length.
+    reset_len: u64,
+    pending: Vec<AgentEvent>,
+    phase_ended: bool,
+}
+
+/// The RSA agent.
+pub struct Rsa {
+    cfg: RsaConfig,
+    task: TaskInfo,
+    pi_f: GoalPolicy,
+    pi_r: GoalPolicy,
+    sie: Box<dyn ReachabilityEstimator>,
+    psi: Box<dyn SuccessorFeatures>,
+    explorer: Box<dyn Explorer>,
+    /// Labelled pairs for `I` (Eq. 3).
+    b_f: LabelledPairs,
+    /// Every transition with `phi = ||m(s') - m(s)||` as its reward, for `psi` (Eq. 4).
+    sf_data: ReplayBuffer,
+    candidates: Candidates,
+    rng: Rng,
+    cur: Cursor,
+    scratch: training::Scratch,
+}
+
+#[derive(Serialize, Deserialize)]
+struct RsaState {
+    pi_f: Vec<u8>,
+    pi_r: Vec<u8>,
+    sie: Vec<u8>,
+    psi: Vec<u8>,
+    explorer: Vec<u8>,
+    b_f: LabelledPairs,
+    sf_data: ReplayBuffer,
+    candidates: Candidates,
+    rng: Rng,
+    cur: Cursor,
+}
+
+impl Rsa {
+    /// RSA for `task` with the given parts; `seed` drives its own random choices.
+    pub fn new(cfg: RsaConfig, task: TaskInfo, parts: RsaParts, seed: u64) -> Result<Self, Error> {
+        cfg.validate("algorithm")?;
+        let spec = &task.spec;
+        let reward = GoalReward::sparse(spec.success.clone());
+        let pi_f =
+            GoalPolicy::new(cfg.forward.clone(), parts.forward, reward.clone(), stream(seed, "rsa/pi_f"));
+        let pi_r = GoalPolicy::new(cfg.reset.clone(), parts.reset, reward, stream(seed, "rsa/pi_r"));
+        let dims = TransitionDims { state: spec.state_dim, goal: spec.goal_dim, action: spec.action_dim };
+        let sf_data = ReplayBuffer::new(cfg.forward.buffer_capacity.min(100_000), dims);
+        let cur = Cursor {
+            phase: Phase::Reset,
+            g_k: vec![0.0; spec.goal_dim],
+            k: 0,
+            t: 0,
+            env_steps: 0,
+            rollout: vec![],
+            last: None,
+            psi_ref: None,
+            reset_len: cfg.t_reset,
+            pending: vec![],
+            phase_ended: false,
+        };
+        Ok(Self {
+            b_f: LabelledPairs::new(spec.state_dim, spec.goal_dim, cfg.sie_capacity),
+            candidates: Candidates::new(spec.goal_dim, cfg.candidate_capacity),
+            scratch: training::Scratch::new(dims),
+            sie: parts.estimator,
+            psi: parts.successor_features,
+            explorer: parts.explorer,
+            rng: stream(seed, "rsa"),
+            cfg,
+            task,
+            pi_f,
+            pi_r,
+            sf_data,
+            cur,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &RsaConfig {
+        &self.cfg
+    }
+
+    /// The goal `g_k` being pursued.
+    pub fn goal(&self) -> &[f32] {
+        &self.cur.g_k
+    }
+
+    /// Iterations begun.
+    pub fn iteration(&self) -> u64 {
+        self.cur.k
+    }
+
+    /// The estimator `I(s, g)` (for heatmaps).
+    pub fn estimator_mut(&mut self) -> &mut dyn ReachabilityEstimator {
+        self.sie.as_mut()
+    }
+
+    /// The successor features `psi` (for maps of irreversibility).
+    pub fn successor_features_mut(&mut self) -> &mut dyn SuccessorFeatures {
+        self.psi.as_mut()
+    }
+
+    /// The candidate goal reservoir `G`.
+    pub fn candidates(&self) -> &Candidates {
+        &self.candidates
+    }
+
+    /// Alg. 1 line 5: a new iteration begins with `g_k <- get_informative_goal(B_r, G, I)`.
+    fn begin_iteration(&mut self, state: &[f32]) {
+        self.cur.k += 1;
+        let (g_k, score, how) = self.get_informative_goal(state);
+        self.cur.g_k = g_k;
+        self.cur.phase = Phase::Reset;
+        self.cur.t = 0;
+        self.cur.reset_len = self.draw_reset_len();
+        self.cur.pending.push(AgentEvent::GoalSelected {
+            iteration: self.cur.k,
+            goal: self.cur.g_k.clone(),
+            score,
+            how: how.into(),
+        });
+    }
+
+    fn switch(&mut self, to: Phase, reason: &str) {
+        let from = self.cur.phase;
+        self.cur.pending.push(AgentEvent::PhaseSwitch { from, to, reason: reason.into() });
+        self.cur.phase = to;
+        self.cur.t = 0;
+        self.cur.phase_ended = true;
+    }
+}
+
+impl Agent for Rsa {
+    fn name(&self) -> &str {
+        match (self.cfg.use_sie, self.cfg.use_sf) {
+            (true, true) => "rsa",
+            (false, true) => "rsa-no-sie",
+            (true, false) => "rsa-no-sf",
+            (false, false) => "rsa-no-sie-no-sf",
+        }
+    }
+
+    fn phase(&self) -> Phase {
+        self.cur.phase
+    }
+
+    fn act(&mut self, obs: &Observation, action: &mut [f32]) -> Result<(), Error> {
+        if self.cur.phase == Phase::Reset && self.reset_phase_done(&obs.state) {
+            // Alg. 1 lines 8-9: an informative initial state (Eq. 2) or T_reset: go forward.
+            self.pi_r.end_rollout();
+            let reason = if self.cur.t >= self.cfg.t_reset { "t_reset" } else { "informative_state" };
+            self.switch(Phase::Forward, reason);
+            self.cur.rollout.clear();
+        }
+        if self.cur.phase == Phase::Forward {
+            // Alg. 1 line 17: a_t ~ pi_f(a | s_t, g_k).
+            self.pi_f.act(&obs.state, &self.cur.g_k, ActMode::Explore, action);
+            // Alg. 1 lines 18-19: abort if psi(s_t, a_t) <= lambda3, then reset.
+            if !self.abort_if_irreversible(obs, action)? {
+                return Ok(());
+            }
+            self.begin_iteration(&obs.state);
+        }
+        // Alg. 1 line 7: a_t ~ pi_r(a | s_t, g_k).
+        self.pi_r.act(&obs.state, &self.cur.g_k, ActMode::Explore, action);
+        Ok(())
+    }
+
+    fn observe(&mut self, step: StepRecord<'_>) -> Result<Feedback, Error> {
+        self.cur.env_steps += 1;
+        self.record_for_psi(&step);
+        let mut stats = match self.cur.phase {
+            // Alg. 1 lines 11-14.
+            Phase::Reset => self.reset_step(&step)?,
+            // Alg. 1 lines 21-24.
+            _ => self.forward_step(&step)?,
+        };
+        stats.extend(&self.train_models(&step)?);
+        let fb = Feedback {
+            phase_ended: std::mem::take(&mut self.cur.phase_ended),
+            request_reset: None,
+            events: std::mem::take(&mut self.cur.pending),
+            stats,
+        };
+        Ok(fb)
+    }
+
+    fn on_manual_reset(&mut self, obs: &Observation, cause: &ResetCause) -> Result<(), Error> {
+        if *cause != ResetCause::Initial && self.cur.phase == Phase::Forward {
+            self.end_forward(Outcome::Aborted, &obs.achieved_goal);
+        }
+        self.pi_r.end_rollout();
+        self.pi_f.end_rollout();
+        self.begin_iteration(&obs.state);
+        Ok(())
+    }
+
+    fn act_greedy(&mut self, state: &[f32], goal: &[f32], action: &mut [f32]) -> Result<(), Error> {
+        self.pi_f.act(state, goal, ActMode::Greedy, action);
+        Ok(())
+    }
+
+    fn save_state(&self) -> Result<Vec<u8>, Error> {
+        Ok(to_bytes(&RsaState {
+            pi_f: self.pi_f.save_state()?,
+            pi_r: self.pi_r.save_state()?,
+            sie: self.sie.save_state()?,
+            psi: self.psi.save_state()?,
+            explorer: self.explorer.save_state()?,
+            b_f: self.b_f.clone(),
+            sf_data: self.sf_data.clone(),
+            candidates: self.candidates.clone(),
+            rng: self.rng.clone(),
+            cur: self.cur.clone(),
+        })?)
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), Error> {
+        let s: RsaState = from_bytes(bytes)?;
+        self.pi_f.load_state(&s.pi_f)?;
+        self.pi_r.load_state(&s.pi_r)?;
+        self.sie.load_state(&s.sie)?;
+        self.psi.load_state(&s.psi)?;
+        self.explorer.load_state(&s.explorer)?;
+        self.b_f = s.b_f;
+        self.sf_data = s.sf_data;
+        self.candidates = s.candidates;
+        self.rng = s.rng;
+        self.cur = s.cur;
+        Ok(())
+    }
+}

@@ -1,0 +1,13 @@
+//! Registration of every built-in plugin, one file per crate of origin.
+
+mod core;
+mod rsa;
+
+use crate::{PluginError, Registry};
+
+/// Registers all built-ins.
+pub fn register_all(r: &mut Registry) -> Result<(), PluginError> {
+    core::register(r)?;
+    rsa::register(r)?;
+    Ok(())
+}

@@ -1,0 +1,211 @@
+//! The experiment config schema: one TOML file, `deny_unknown_fields` everywhere, defaults for
+//! everything but the plugin names, validation that names the field and the allowed values.
+
+use rsa_core::trainer::{EvaluatorConfig, SupervisorConfig, TrainerConfig};
+use serde::{Deserialize, Serialize};
+
+use crate::{PluginError, PluginKind, Registry};
+
+/// A plugin section: `kind = "name"` plus that plugin's own parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PluginSection {
+    /// Registered plugin name.
+    pub kind: String,
+    /// The plugin's parameters (merged over its defaults when resolved).
+    #[serde(flatten)]
+    pub params: toml::Table,
+}
+
+impl PluginSection {
+    /// A section with default parameters.
+    pub fn named(kind: &str) -> Self {
+        Self { kind: kind.into(), params: toml::Table::new() }
+    }
+}
+
+/// A whole experiment: task, algorithm, its components, and the loop's settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentConfig {
+    /// Run seed; every component derives its own stream from it (default: 0).
+    #[serde(default)]
+    pub seed: u64,
+    /// Threads for numeric libraries within one run (default: 1; runs parallelise across cores).
+    #[serde(default = "one")]
+    pub threads: usize,
+    /// The loop: steps, evaluation and checkpoint intervals.
+    #[serde(default)]
+    pub train: TrainerConfig,
+    /// The human stand-in: when to reset an irreversible agent.
+    #[serde(default)]
+    pub supervisor: SupervisorConfig,
+    /// The fixed evaluation episodes.
+    #[serde(default)]
+    pub eval: EvaluatorConfig,
+    /// The task (`kind` = task name).
+    pub task: PluginSection,
+    /// The algorithm (`kind` = algorithm name) and its parameters.
+    pub algorithm: PluginSection,
+    /// The forward (task) policy's learner.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forward_policy: Option<PluginSection>,
+    /// The reset policy's learner.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reset_policy: Option<PluginSection>,
+    /// The state information estimator `I(s, g)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimator: Option<PluginSection>,
+    /// The successor features `psi(s, a)` of the reset policy.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub successor_features: Option<PluginSection>,
+    /// The exploration bonus of the reset (or perturbation) policy.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub explorer: Option<PluginSection>,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// The default experiment (RSA on PointIMaze-Trap), embedded in the binary.
+pub const DEFAULT_CONFIG: &str = include_str!("../../configs/default.toml");
+
+impl ExperimentConfig {
+    /// A component section by its config name (`forward_policy`, `estimator`, ...).
+    pub fn component(&self, name: &str) -> Option<&crate::PluginSection> {
+        match name {
+            "forward_policy" => self.forward_policy.as_ref(),
+            "reset_policy" => self.reset_policy.as_ref(),
+            "estimator" => self.estimator.as_ref(),
+            "successor_features" => self.successor_features.as_ref(),
+            "explorer" => self.explorer.as_ref(),
+            _ => None,
+        }
+    }
+
+    /// Parses TOML text, applies `key.path=value` overrides, checks the schema and ranges, and
+    /// resolves every plugin section against `registry` (defaults merged, names checked).
+    pub fn load(text: &str, overrides: &[String], registry: &Registry) -> Result<Self, PluginError> {
+        let mut table: toml::Table =
+            text.parse().map_err(|e: toml::de::Error| PluginError::Parse(e.to_string()))?;
+        for o in overrides {
+            apply_override(&mut table, o)?;
+        }
+        let mut cfg: ExperimentConfig =
+            table.try_into().map_err(|e: toml::de::Error| PluginError::Parse(e.message().to_string()))?;
+        cfg.validate()?;
+        cfg.resolve(registry)?;
+        Ok(cfg)
+    }
+
+    /// The default experiment, resolved.
+    pub fn default_resolved(registry: &Registry) -> Result<Self, PluginError> {
+        Self::load(DEFAULT_CONFIG, &[], registry)
+    }
+
+    /// Range checks of the loop's own settings.
+    pub fn validate(&self) -> Result<(), PluginError> {
+        let positive = |field: &str, v: u64| {
+            if v == 0 { Err(PluginError::invalid(field, v, "must be a positive integer")) } else { Ok(()) }
+        };
+        positive("train.eval_every", self.train.eval_every)?;
+        positive("eval.episodes", self.eval.episodes as u64)?;
+        positive("eval.horizon", self.eval.horizon as u64)?;
+        positive("supervisor.patience", self.supervisor.patience)?;
+        positive("threads", self.threads as u64)?;
+        Ok(())
+    }
+
+    fn sections_mut(&mut self) -> Vec<(PluginKind, &'static str, &mut PluginSection)> {
+        let mut v = vec![
+            (PluginKind::Task, "task", &mut self.task),
+            (PluginKind::Algorithm, "algorithm", &mut self.algorithm),
+        ];
+        let opt = [
+            (PluginKind::Learner, "forward_policy", self.forward_policy.as_mut()),
+            (PluginKind::Learner, "reset_policy", self.reset_policy.as_mut()),
+            (PluginKind::Estimator, "estimator", self.estimator.as_mut()),
+            (PluginKind::SuccessorFeatures, "successor_features", self.successor_features.as_mut()),
+            (PluginKind::Explorer, "explorer", self.explorer.as_mut()),
+        ];
+        for (k, n, s) in opt {
+            if let Some(s) = s {
+                v.push((k, n, s));
+            }
+        }
+        v
+    }
+
+    fn resolve(&mut self, registry: &Registry) -> Result<(), PluginError> {
+        for (kind, field, section) in self.sections_mut() {
+            section.params = registry.resolve(kind, field, section)?;
+        }
+        Ok(())
+    }
+
+    /// The resolved config as TOML (what `config.toml` in a run directory holds).
+    pub fn to_toml(&self) -> Result<String, PluginError> {
+        let mut v = toml::Value::try_from(self)
+            .map_err(|e| PluginError::Parse(format!("serialising the config: {e}")))?;
+        shortest_floats(&mut v);
+        toml::to_string(&v).map_err(|e| PluginError::Parse(format!("serialising the config: {e}")))
+    }
+}
+
+/// Writes floats that are exactly `f32` values with their shortest `f32` digits (`0.1`, not
+/// `0.10000000149011612`); parsing them back gives the same `f32`.
+fn shortest_floats(v: &mut toml::Value) {
+    match v {
+        toml::Value::Float(f) => {
+            let g = *f as f32;
+            if f64::from(g) == *f
+                && let Ok(short) = g.to_string().parse::<f64>()
+            {
+                *f = short;
+            }
+        }
+        toml::Value::Table(t) => t.values_mut().for_each(shortest_floats),
+        toml::Value::Array(a) => a.iter_mut().for_each(shortest_floats),
+        _ => {}
+    }
+}
+
+/// Sets `a.b.c=value` in a TOML table. The value is parsed as a TOML literal (`3`, `0.5`, `true`,
+/// `"text"`, `[1, 2]`); anything that is not a literal is taken as a bare string (`kind=rnd`).
+pub fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), PluginError> {
+    let (path, raw) = spec.split_once('=').ok_or_else(|| {
+        PluginError::invalid("--set", format!("\"{spec}\""), "key.path=value, e.g. train.steps=1000")
+    })?;
+    let keys: Vec<&str> = path.trim().split('.').collect();
+    if keys.iter().any(|k| k.is_empty()) {
+        return Err(PluginError::invalid(
+            "--set",
+            format!("\"{spec}\""),
+            "a dotted key path without empty parts",
+        ));
+    }
+    let raw = raw.trim();
+    let value = match format!("v = {raw}").parse::<toml::Table>() {
+        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.into())),
+        Err(_) => toml::Value::String(raw.into()),
+    };
+    let mut cur = table;
+    for (i, k) in keys.iter().enumerate() {
+        if i + 1 == keys.len() {
+            cur.insert((*k).into(), value);
+            return Ok(());
+        }
+        let entry = cur.entry(k.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        cur = match entry {
+            toml::Value::Table(t) => t,
+            other => {
+                return Err(PluginError::invalid(
+                    keys[..=i].join("."),
+                    other.to_string(),
+                    "a table, to set a key inside it",
+                ));
+            }
+        };
+    }
+    Ok(())
+}

@@ -1,0 +1,101 @@
+//! Errors of config parsing, validation and plugin construction. Each names the field, the bad
+//! value and what is allowed.
+
+use thiserror::Error;
+
+/// Everything that can go wrong between a TOML file and a built experiment.
+#[derive(Debug, Error)]
+pub enum PluginError {
+    /// The TOML could not be parsed or does not match the schema.
+    #[error("config: {0}")]
+    Parse(String),
+    /// A plugin name is not registered for its kind.
+    #[error("`{field}` = \"{name}\": no {kind} of that name{}; registered: {}",
+        suggestion.as_ref().map(|s| format!(" (did you mean \"{s}\"?)")).unwrap_or_default(), known.join(", "))]
+    UnknownPlugin {
+        /// Config field, e.g. `explorer.kind`.
+        field: String,
+        /// Plugin kind, e.g. `explorer`.
+        kind: &'static str,
+        /// The name given.
+        name: String,
+        /// Names registered for that kind.
+        known: Vec<String>,
+        /// The closest registered name.
+        suggestion: Option<String>,
+    },
+    /// A field holds a value outside its allowed range.
+    #[error("`{field}` = {value}: {allowed}")]
+    Invalid {
+        /// Dotted path of the field.
+        field: String,
+        /// The bad value.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// A section the algorithm needs is missing.
+    #[error("`[{section}]` is required by {by}; add it with a `kind` (registered: {})", known.join(", "))]
+    MissingSection {
+        /// The section name.
+        section: String,
+        /// Who needs it.
+        by: String,
+        /// Names registered for that kind.
+        known: Vec<String>,
+    },
+    /// Two plugins were registered under one name.
+    #[error("a {kind} named \"{name}\" is already registered")]
+    Duplicate {
+        /// Plugin kind.
+        kind: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// Building the plugin failed.
+    #[error("building {what}: {detail}")]
+    Build {
+        /// Which plugin.
+        what: String,
+        /// Why.
+        detail: String,
+    },
+}
+
+impl PluginError {
+    /// An [`PluginError::Invalid`] from its parts.
+    pub fn invalid(
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        allowed: impl Into<String>,
+    ) -> Self {
+        PluginError::Invalid { field: field.into(), value: value.to_string(), allowed: allowed.into() }
+    }
+    /// A [`PluginError::Build`] from any displayable error.
+    pub fn build(what: impl Into<String>, e: impl std::fmt::Display) -> Self {
+        PluginError::Build { what: what.into(), detail: e.to_string() }
+    }
+}
+
+/// Closest of `known` to `name` by edit distance, if reasonably close.
+pub fn closest(name: &str, known: &[String]) -> Option<String> {
+    let d = |a: &str, b: &str| {
+        let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+        let mut prev: Vec<usize> = (0..=b.len()).collect();
+        for i in 1..=a.len() {
+            let mut cur = vec![i; b.len() + 1];
+            for j in 1..=b.len() {
+                let sub = prev[j - 1] + usize::from(a[i - 1] != b[j - 1]);
+                cur[j] = sub.min(prev[j] + 1).min(cur[j - 1] + 1);
+            }
+            prev = cur;
+        }
+        prev[b.len()]
+    };
+    known
+        .iter()
+        .map(|k| (d(name, k), k))
+        .filter(|(dist, k)| *dist <= (k.len() / 2).max(2))
+        .min()
+        .map(|(_, k)| k.clone())
+}

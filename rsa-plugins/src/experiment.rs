@@ -1,0 +1,54 @@
+//! From a resolved config to a ready [`Trainer`]: task, envs, agent, supervisor, evaluator, run dir.
+
+use std::path::Path;
+
+use rsa_core::trainer::{Evaluator, RunDir, Supervisor, Trainer};
+use rsa_core::{EnvFactory, TaskInfo, stream};
+
+use crate::{ExperimentConfig, PluginError, Registry};
+
+/// Goals drawn from rho_g for the algorithms' goal pool.
+const GOAL_POOL: usize = 4096;
+
+/// A built experiment.
+pub struct Experiment {
+    /// The loop, ready to `run`.
+    pub trainer: Trainer,
+    /// The task factory (e.g. for rendering).
+    pub factory: Box<dyn EnvFactory>,
+    /// What the algorithm was told about the task.
+    pub task: TaskInfo,
+}
+
+impl Experiment {
+    /// Builds everything. With `out`, writes `config.toml` there and logs metrics and events;
+    /// with `resume`, reopens `out` and restores its latest checkpoint.
+    pub fn build(
+        config: &ExperimentConfig,
+        registry: &Registry,
+        out: Option<&Path>,
+        resume: bool,
+    ) -> Result<Self, PluginError> {
+        let factory = registry.build_task(&config.task)?;
+        let seed = config.seed;
+        let env = factory.make(seed).map_err(|e| PluginError::build("the task", e))?;
+        let eval_env =
+            factory.make(seed ^ 0x5eed).map_err(|e| PluginError::build("the evaluation task", e))?;
+        let task = TaskInfo::from_env(env.as_ref(), GOAL_POOL, &mut stream(seed, "task/goal_pool"));
+        let agent = registry.build_agent(config, &task)?;
+        let supervisor = Supervisor::new(config.supervisor.clone(), stream(seed, "supervisor"));
+        let evaluator = Evaluator::new(eval_env, &config.eval);
+        let run_dir = match out {
+            Some(p) => Some(
+                RunDir::create(p, &config.to_toml()?, resume)
+                    .map_err(|e| PluginError::build("the run directory", e))?,
+            ),
+            None => None,
+        };
+        let mut trainer = Trainer::new(config.train.clone(), env, agent, supervisor, evaluator, run_dir);
+        if resume && let Some(p) = out {
+            trainer.resume_from(p).map_err(|e| PluginError::build("the resumed run", e))?;
+        }
+        Ok(Self { trainer, factory, task })
+    }
+}

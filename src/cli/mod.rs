@@ -1,0 +1,81 @@
+//! Command-line interface: argument types and dispatch. Every error is printed as one message
+//! naming the field and the allowed values, with exit code 2.
+
+mod error;
+mod listing;
+mod progress_bar;
+mod train;
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+pub use error::CliError;
+
+/// rsa: reset-free reinforcement learning in irreversible environments.
+#[derive(Debug, Parser)]
+#[command(name = "rsa", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Train an agent (default: the embedded default config).
+    Train(TrainArgs),
+    /// Print the fully resolved config as TOML (default: the embedded default config).
+    Config(ConfigArgs),
+    /// List every registered plugin per kind, with a one-line description.
+    Plugins,
+    /// List the registered tasks with their dimensions.
+    Tasks,
+}
+
+/// Where the config comes from, shared by `train` and `config`.
+#[derive(Debug, Args)]
+pub struct ConfigArgs {
+    /// Experiment config (TOML); `-` or `/dev/stdin` reads standard input. Default: embedded.
+    #[arg(long, short)]
+    pub config: Option<PathBuf>,
+    /// Override a value: `--set train.steps=1000` (repeatable; bare words are strings).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Run seed (same as `--set seed=N`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// Arguments of `rsa train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// Run directory (default: runs/<algorithm>_<task>_s<seed>, numbered if it exists).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Resume the run in this directory from its latest checkpoint (uses its config.toml).
+    #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["config", "out"])]
+    pub resume: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    let registry = rsa::plugins::Registry::with_builtins();
+    match cli.command {
+        Command::Train(a) => train::train(&registry, &a),
+        Command::Config(a) => {
+            let cfg = train::load_config(&registry, &a)?;
+            print!("{}", cfg.to_toml()?);
+            Ok(())
+        }
+        Command::Plugins => {
+            listing::plugins(&registry);
+            Ok(())
+        }
+        Command::Tasks => listing::tasks(&registry),
+    }
+}
