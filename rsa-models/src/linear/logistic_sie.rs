@@ -268,13 +268,12 @@ impl ReachabilityEstimator for LogisticSie {
             SieFeatures::Joint(_) => {
                 // One goal at a time: repeat it against every state.
                 let mut g_rep = std::mem::take(&mut self.cross);
+                let g = g_rep.get(n_s * gd);
                 for j in 0..n_g {
-                    let g = g_rep.get(n_s * gd);
                     for i in 0..n_s {
                         g[i * gd..(i + 1) * gd].copy_from_slice(&goals[j * gd..(j + 1) * gd]);
                     }
-                    let g: Vec<f32> = g.to_vec();
-                    self.logits(states, &g, &mut zs[j * n_s..(j + 1) * n_s]);
+                    self.logits(states, g, &mut zs[j * n_s..(j + 1) * n_s]);
                 }
                 self.cross = g_rep;
             }

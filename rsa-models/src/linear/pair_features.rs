@@ -234,7 +234,14 @@ impl PairFeatures {
         }
         if let (Some(d), Some(h)) = (o_diff, &self.difference) {
             let dd = h.output_dim();
-            let mut hv = vec![0f32; dd];
+            let mut stack = [0f32; 512];
+            let mut heap = Vec::new();
+            let hv: &mut [f32] = if dd <= stack.len() {
+                &mut stack[..dd]
+            } else {
+                heap.resize(dd, 0.0);
+                &mut heap
+            };
             let mut diff = [0f32; PAIR_MAX_GOAL_DIM];
             for j in 0..n_g {
                 let g = &goals[j * gd..(j + 1) * gd];
@@ -243,8 +250,8 @@ impl PairFeatures {
                     for t in 0..gd {
                         diff[t] = m[t] - g[t];
                     }
-                    h.map(&diff[..gd], &mut hv);
-                    out[j * n_s + i] += dot64(&hv, &beta[d..d + dd]);
+                    h.map(&diff[..gd], hv);
+                    out[j * n_s + i] += dot64(hv, &beta[d..d + dd]);
                 }
             }
         }
