@@ -7,7 +7,15 @@ use rsa_models::linear::bench;
 fn quick_report_is_complete() {
     let r = bench::run(true);
     let json = serde_json::to_value(&r).unwrap();
-    for key in ["irls_fit", "irls_fit_cold", "lstd_update", "score_candidates"] {
+    for key in [
+        "irls_fit",
+        "irls_fit_cold",
+        "lstd_update",
+        "lstd_solve",
+        "score_candidates",
+        "rnd_update",
+        "rnd_bonus",
+    ] {
         let t = &json[key];
         assert!(t["median_ms"].as_f64().is_some_and(|v| v.is_finite() && v >= 0.0), "{key}: {t}");
         assert!(t["min_ms"].as_f64().unwrap() <= t["max_ms"].as_f64().unwrap());

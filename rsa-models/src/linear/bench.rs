@@ -43,6 +43,11 @@ pub struct LinearBenchReport {
     pub lstd_solve: Timing,
     /// `LogisticSie::predict_cross`: candidate goals x reset-buffer states.
     pub score_candidates: Timing,
+    /// `LinearRnd::update` on 256 states (Gram accumulation; the predictor solve runs on every
+    /// 10th call by default and is included here on every call, the worst case).
+    pub rnd_update: Timing,
+    /// `LinearRnd::bonus` of 256 states.
+    pub rnd_bonus: Timing,
     /// Amortised cost per env step in microseconds if the SIE is refitted every
     /// `refit_interval_steps` steps and `psi` solved every `sf_interval_steps` (scoring happens once
     /// per iteration of `iteration_steps`).
@@ -152,6 +157,17 @@ pub fn run(quick: bool) -> LinearBenchReport {
             warm.predict_cross(states, goals, &mut out);
         });
 
+    let rnd_cfg = super::LinearRndConfig { solve_every: 1, ..super::LinearRndConfig::default() };
+    let mut rnd = rnd_cfg.init(4, 0).expect("default RND config is valid");
+    let rnd_states = &s[..256 * 4];
+    let rnd_update = time("rnd_update", "256 states, d = 256, solve every call".into(), reps.max(5), || {
+        let _ = rsa_core::Explorer::update(&mut rnd, rnd_states);
+    });
+    let mut bonus = vec![0f32; 256];
+    let rnd_bonus = time("rnd_bonus", "256 states, d = 256".into(), reps.max(5), || {
+        rsa_core::Explorer::bonus(&mut rnd, rnd_states, &mut bonus);
+    });
+
     let (refit_interval_steps, sf_interval_steps, iteration_steps) = (1000, 1000, 200);
     let amortised_us_per_step = 1e3
         * (irls_fit.median_ms / refit_interval_steps as f64
@@ -165,6 +181,8 @@ pub fn run(quick: bool) -> LinearBenchReport {
         lstd_update,
         lstd_solve,
         score_candidates,
+        rnd_update,
+        rnd_bonus,
         amortised_us_per_step,
         refit_interval_steps,
         sf_interval_steps,
