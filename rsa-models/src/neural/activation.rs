@@ -1,0 +1,43 @@
+//! Hidden-layer activations of the MLPs, with the derivative the manual backward pass needs.
+
+use burn::tensor::activation;
+use serde::{Deserialize, Serialize};
+
+use super::backend::T3;
+
+/// A pointwise nonlinearity between hidden layers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Activation {
+    /// `max(x, 0)` (default).
+    #[default]
+    Relu,
+    /// `tanh(x)`.
+    Tanh,
+    /// The identity (a linear network).
+    Identity,
+}
+
+impl Activation {
+    /// Applies the activation.
+    pub(crate) fn forward(self, x: T3) -> T3 {
+        match self {
+            Activation::Relu => activation::relu(x),
+            Activation::Tanh => x.tanh(),
+            Activation::Identity => x,
+        }
+    }
+
+    /// Gradient with respect to the activation's input, given its output `y` and the upstream
+    /// gradient `dy` (every supported activation's derivative is a function of its output).
+    pub(crate) fn backward(self, y: &T3, dy: T3) -> T3 {
+        match self {
+            Activation::Relu => dy.mask_fill(y.clone().lower_equal_elem(0.0), 0.0),
+            Activation::Tanh => {
+                let one_minus = y.clone().square().neg().add_scalar(1.0);
+                dy * one_minus
+            }
+            Activation::Identity => dy,
+        }
+    }
+}
