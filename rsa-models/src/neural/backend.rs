@@ -36,7 +36,7 @@ pub(crate) fn zeros(shape: [usize; 3]) -> T3 {
 
 /// The values of a tensor, row-major.
 pub(crate) fn to_vec(t: &T3) -> Vec<f32> {
-    t.to_data().to_vec::<f32>().unwrap_or_default()
+    t.to_data().try_to_vec::<f32>().unwrap_or_default()
 }
 
 /// Copies the values of a tensor into `out` (row-major).

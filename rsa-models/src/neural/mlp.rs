@@ -101,7 +101,7 @@ impl MlpConfig {
             }
             layers.push(LayerShape { input: i, output: o, layer_norm: ln, hidden: !last });
         }
-        Mlp { params, layers, activation: self.activation, ensemble }
+        Mlp { params, layers, activation: self.activation }
     }
 }
 
@@ -128,27 +128,11 @@ pub(crate) struct Mlp {
     params: Vec<T3>,
     layers: Vec<LayerShape>,
     activation: Activation,
-    ensemble: usize,
 }
 
 const LN_EPS: f32 = 1e-5;
 
 impl Mlp {
-    /// Number of networks `K`.
-    pub(crate) fn ensemble(&self) -> usize {
-        self.ensemble
-    }
-
-    /// Input width.
-    pub(crate) fn input_dim(&self) -> usize {
-        self.layers[0].input
-    }
-
-    /// Output width.
-    pub(crate) fn output_dim(&self) -> usize {
-        self.layers[self.layers.len() - 1].output
-    }
-
     /// The parameter tensors, in a fixed order.
     pub(crate) fn params(&self) -> &[T3] {
         &self.params
