@@ -1,6 +1,5 @@
 //! Hidden-layer activations of the MLPs, with the derivative the manual backward pass needs.
 
-use burn::tensor::activation;
 use serde::{Deserialize, Serialize};
 
 use super::backend::T3;
@@ -22,7 +21,8 @@ impl Activation {
     /// Applies the activation.
     pub(crate) fn forward(self, x: T3) -> T3 {
         match self {
-            Activation::Relu => activation::relu(x),
+            // clamp_min is one vectorised pass; relu() goes through a (slower) mask fill on flex.
+            Activation::Relu => x.clamp_min(0.0),
             Activation::Tanh => x.tanh(),
             Activation::Identity => x,
         }
@@ -32,7 +32,8 @@ impl Activation {
     /// gradient `dy` (every supported activation's derivative is a function of its output).
     pub(crate) fn backward(self, y: &T3, dy: T3) -> T3 {
         match self {
-            Activation::Relu => dy.mask_fill(y.clone().lower_equal_elem(0.0), 0.0),
+            // 0/1 derivative from the output; comparisons and casts are vectorised on flex.
+            Activation::Relu => dy * y.clone().greater_elem(0.0).float(),
             Activation::Tanh => {
                 let one_minus = y.clone().square().neg().add_scalar(1.0);
                 dy * one_minus
