@@ -73,11 +73,11 @@ const GAMMA: f32 = 0.9;
 /// `(I - gamma P)^-1 phi` by Gaussian elimination.
 fn closed_form() -> Vec<f64> {
     let mut m = vec![vec![0.0f64; N + 1]; N];
-    for i in 0..N {
+    for (i, row) in m.iter_mut().enumerate() {
         let next = (i + 1).min(N - 1);
-        m[i][i] += 1.0;
-        m[i][next] -= f64::from(GAMMA);
-        m[i][N] = if i + 1 < N { 1.0 } else { 0.0 };
+        row[i] += 1.0;
+        row[next] -= f64::from(GAMMA);
+        row[N] = if i + 1 < N { 1.0 } else { 0.0 };
     }
     for c in 0..N {
         let piv = m[c][c];
@@ -98,7 +98,14 @@ fn closed_form() -> Vec<f64> {
 }
 
 fn sf_cfg() -> MlpSfConfig {
-    MlpSfConfig { net: MlpConfig::new(vec![32]), lr: 3e-3, gamma: GAMMA, tau: 0.05, batch_size: 64, threads: 1 }
+    MlpSfConfig {
+        net: MlpConfig::new(vec![32]),
+        lr: 3e-3,
+        gamma: GAMMA,
+        tau: 0.05,
+        batch_size: 64,
+        threads: 1,
+    }
 }
 
 #[test]
@@ -117,7 +124,15 @@ fn mlp_sf_matches_the_closed_form_on_a_chain() {
     }
     let zeros = vec![0.0; n];
     for _ in 0..3000 {
-        let b = SfBatch { n, states: &s, actions: &zeros, phi: &phi, next_states: &s2, next_actions: &zeros, dones: &zeros };
+        let b = SfBatch {
+            n,
+            states: &s,
+            actions: &zeros,
+            phi: &phi,
+            next_states: &s2,
+            next_actions: &zeros,
+            dones: &zeros,
+        };
         sf.update(b).expect("update");
     }
     let truth = closed_form();
@@ -137,11 +152,20 @@ fn mlp_sf_matches_the_closed_form_on_a_chain() {
 
 #[test]
 fn mlp_sf_conformance_and_round_trip() {
-    check_successor_features(&|seed| Box::new(sf_cfg().init(3, 2, seed).expect("init"))).expect("conformance");
+    check_successor_features(&|seed| Box::new(sf_cfg().init(3, 2, seed).expect("init")))
+        .expect("conformance");
     let mut a = sf_cfg().init(2, 1, 1).expect("init");
     let s = [0.1, 0.2, 0.3, 0.4];
     let act = [0.5, -0.5];
-    let b = SfBatch { n: 2, states: &s, actions: &act, phi: &[0.1, 0.2], next_states: &s, next_actions: &act, dones: &[0.0, 1.0] };
+    let b = SfBatch {
+        n: 2,
+        states: &s,
+        actions: &act,
+        phi: &[0.1, 0.2],
+        next_states: &s,
+        next_actions: &act,
+        dones: &[0.0, 1.0],
+    };
     a.update(b).expect("update");
     let bytes = a.save_state().expect("save");
     let mut c = sf_cfg().init(2, 1, 2).expect("init");
@@ -157,7 +181,9 @@ fn mlp_sf_conformance_and_round_trip() {
 fn rnd_bonus_drops_on_visited_states_and_stays_high_elsewhere() {
     let mut rnd = RndConfig::default().init(2, 0).expect("init");
     let mut rng = rsa_core::stream(0, "rnd-data");
-    let mut region = |lo: f32, hi: f32, n: usize| -> Vec<f32> { (0..2 * n).map(|_| rsa_core::uniform(&mut rng, lo, hi)).collect() };
+    let mut region = |lo: f32, hi: f32, n: usize| -> Vec<f32> {
+        (0..2 * n).map(|_| rsa_core::uniform(&mut rng, lo, hi)).collect()
+    };
     let visited_probe = region(0.0, 0.3, 200);
     let far_probe = region(0.7, 1.0, 200);
     let mut before = vec![0.0; 200];

@@ -1,7 +1,10 @@
 //! SAC + HER on the toy point room, conformance, checkpoint round trip and determinism.
 
 use rsa_core::testing::{PointRoom, PointRoomConfig, check_learner};
-use rsa_core::{ActMode, Checkpoint, Env, GoalReward, Learner, Policy, Relabel, ReplayBuffer, Transition, TransitionBatch, TransitionDims};
+use rsa_core::{
+    ActMode, Checkpoint, Env, GoalReward, Learner, Policy, Relabel, ReplayBuffer, Transition,
+    TransitionBatch, TransitionDims,
+};
 use rsa_models::neural::{MlpConfig, Sac, SacConfig};
 
 fn small_sac(seed: u64) -> Sac {
@@ -100,7 +103,13 @@ fn random_batch(n: usize, seed: u64) -> TransitionBatch {
     let dims = TransitionDims { state: 2, goal: 2, action: 2 };
     let mut b = TransitionBatch::new(n, dims);
     let mut rng = rsa_core::stream(seed, "batch");
-    for v in b.states.iter_mut().chain(b.next_states.iter_mut()).chain(b.goals.iter_mut()).chain(b.actions.iter_mut()) {
+    for v in b
+        .states
+        .iter_mut()
+        .chain(b.next_states.iter_mut())
+        .chain(b.goals.iter_mut())
+        .chain(b.actions.iter_mut())
+    {
         *v = rsa_core::uniform(&mut rng, -1.0, 1.0);
     }
     for (i, r) in b.rewards.iter_mut().enumerate() {

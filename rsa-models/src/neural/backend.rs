@@ -18,14 +18,22 @@ pub(crate) fn device() -> Device {
 /// A tensor of `shape` holding a copy of `values`.
 #[track_caller]
 pub(crate) fn tensor(values: &[f32], shape: [usize; 3]) -> T3 {
-    assert_eq!(values.len(), shape.iter().product::<usize>(), "tensor: length does not match shape {shape:?}");
+    assert_eq!(
+        values.len(),
+        shape.iter().product::<usize>(),
+        "tensor: length does not match shape {shape:?}"
+    );
     Tensor::from_data(TensorData::new(values.to_vec(), shape), &device())
 }
 
 /// A tensor of `shape` taking ownership of `values`.
 #[track_caller]
 pub(crate) fn tensor_from_vec(values: Vec<f32>, shape: [usize; 3]) -> T3 {
-    assert_eq!(values.len(), shape.iter().product::<usize>(), "tensor: length does not match shape {shape:?}");
+    assert_eq!(
+        values.len(),
+        shape.iter().product::<usize>(),
+        "tensor: length does not match shape {shape:?}"
+    );
     Tensor::from_data(TensorData::new(values, shape), &device())
 }
 

@@ -36,7 +36,17 @@ pub struct LearnerBenchConfig {
 
 impl Default for LearnerBenchConfig {
     fn default() -> Self {
-        Self { hidden: vec![256, 256], batch: 256, threads: 1, state_dim: 4, goal_dim: 2, action_dim: 2, warmup: 30, updates: 300, seed: 0 }
+        Self {
+            hidden: vec![256, 256],
+            batch: 256,
+            threads: 1,
+            state_dim: 4,
+            goal_dim: 2,
+            action_dim: 2,
+            warmup: 30,
+            updates: 300,
+            seed: 0,
+        }
     }
 }
 

@@ -436,7 +436,10 @@ mod tests {
                 let lm = loss(&mlp, &x, xs, &c);
                 let fd = (lp - lm) / (2.0 * f64::from(h));
                 let an = f64::from(g[idx]);
-                assert!((fd - an).abs() <= 2e-3 + 2e-2 * fd.abs().max(an.abs()), "param {p}[{idx}]: fd {fd} vs analytic {an}");
+                assert!(
+                    (fd - an).abs() <= 2e-3 + 2e-2 * fd.abs().max(an.abs()),
+                    "param {p}[{idx}]: fd {fd} vs analytic {an}"
+                );
                 checked += 1;
             }
         }
@@ -455,7 +458,10 @@ mod tests {
             xm[i] -= h;
             let fd = (loss(&mlp, &xp, xs, &c) - loss(&mlp, &xm, xs, &c)) / (2.0 * f64::from(h));
             let an = f64::from(dx_sum[i]);
-            assert!((fd - an).abs() <= 2e-3 + 2e-2 * fd.abs().max(an.abs()), "input {i}: fd {fd} vs analytic {an}");
+            assert!(
+                (fd - an).abs() <= 2e-3 + 2e-2 * fd.abs().max(an.abs()),
+                "input {i}: fd {fd} vs analytic {an}"
+            );
         }
         assert!(checked > 10);
     }

@@ -16,7 +16,7 @@ mod sac;
 mod sf;
 mod sie;
 
-pub use sac::{Sac, SacConfig, Temperature};
-pub use sie::{MlpSie, MlpSieConfig};
 pub use rnd::{Rnd, RndConfig};
+pub use sac::{Sac, SacConfig, Temperature};
 pub use sf::{MlpSf, MlpSfConfig};
+pub use sie::{MlpSie, MlpSieConfig};

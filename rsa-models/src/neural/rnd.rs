@@ -57,8 +57,10 @@ impl RndConfig {
         if input_dim == 0 {
             return Err(bad("rnd input_dim", input_dim, "must be at least 1"));
         }
-        let target = self.target.init(input_dim, self.embedding, 1, &mut rsa_core::stream(seed, "rnd/target"));
-        let predictor = self.predictor.init(input_dim, self.embedding, 1, &mut rsa_core::stream(seed, "rnd/predictor"));
+        let target =
+            self.target.init(input_dim, self.embedding, 1, &mut rsa_core::stream(seed, "rnd/target"));
+        let predictor =
+            self.predictor.init(input_dim, self.embedding, 1, &mut rsa_core::stream(seed, "rnd/predictor"));
         Ok(Rnd {
             opt: Adam::new(self.lr, predictor.params()),
             target,
@@ -164,7 +166,11 @@ impl Explorer for Rnd {
             return Err(ModelError::NotEnoughData { what: "rnd.update", have: 0, need: 1 });
         }
         if let Some(i) = states.iter().position(|v| !v.is_finite()) {
-            return Err(ModelError::NonFinite { what: "rnd.update states", index: i, value: f64::from(states[i]) });
+            return Err(ModelError::NonFinite {
+                what: "rnd.update states",
+                index: i,
+                value: f64::from(states[i]),
+            });
         }
         let threads = self.threads.clone();
         threads.run(|| {

@@ -136,7 +136,11 @@ impl SuccessorFeatures for MlpSf {
             return Err(ModelError::NotEnoughData { what: "sf.update", have: 0, need: 1 });
         }
         if let Some(i) = b.phi.iter().position(|p| !p.is_finite()) {
-            return Err(ModelError::NonFinite { what: "sf.update phi", index: i, value: f64::from(b.phi[i]) });
+            return Err(ModelError::NonFinite {
+                what: "sf.update phi",
+                index: i,
+                value: f64::from(b.phi[i]),
+            });
         }
         concat2(b.states, sd, b.actions, ad, n, &mut self.scratch);
         let x = backend::tensor(&self.scratch, [1, n, sd + ad]);
@@ -169,7 +173,11 @@ impl SuccessorFeatures for MlpSf {
 
 impl Checkpoint for MlpSf {
     fn save_state(&self) -> Result<Vec<u8>, ModelError> {
-        rsa_core::to_bytes(&SfState { net: self.net.state(), target: self.target.state(), opt: self.opt.state() })
+        rsa_core::to_bytes(&SfState {
+            net: self.net.state(),
+            target: self.target.state(),
+            opt: self.opt.state(),
+        })
     }
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let s: SfState = rsa_core::from_bytes(bytes)?;

@@ -5,8 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use super::adam::{Adam, AdamState};
 use super::backend::{self, Threads};
-use super::mlp::{Mlp, MlpConfig, MlpState};
 use super::config_error::config_error as bad;
+use super::mlp::{Mlp, MlpConfig, MlpState};
 use burn::tensor::activation;
 use rsa_core::{Checkpoint, DataRequest, ModelError, PairBatch, ReachabilityEstimator, Stats};
 
@@ -132,7 +132,11 @@ impl ReachabilityEstimator for MlpSie {
             return Err(ModelError::NotEnoughData { what: "sie.fit", have: 0, need: 1 });
         }
         if let Some(i) = data.labels.iter().position(|e| !(0.0..=1.0).contains(e)) {
-            return Err(ModelError::NonFinite { what: "sie.fit labels (must be in [0, 1])", index: i, value: f64::from(data.labels[i]) });
+            return Err(ModelError::NonFinite {
+                what: "sie.fit labels (must be in [0, 1])",
+                index: i,
+                value: f64::from(data.labels[i]),
+            });
         }
         concat2(data.states, sd, data.goals, gd, n, &mut self.scratch);
         let x = backend::tensor(&self.scratch, [1, n, sd + gd]);
@@ -142,7 +146,8 @@ impl ReachabilityEstimator for MlpSie {
             let (z, cache) = self.net.forward(x, true);
             let cache = cache.ok_or(ModelError::Backend("sie cache missing".into()))?;
             // BCE with logits: softplus(z) - e z; d/dz = sigmoid(z) - e.
-            let loss = (activation::softplus(z.clone(), 1.0) - z.clone() * e.clone()).mean().into_scalar::<f32>();
+            let loss =
+                (activation::softplus(z.clone(), 1.0) - z.clone() * e.clone()).mean().into_scalar::<f32>();
             let dz = (activation::sigmoid(z) - e).div_scalar(n as f32);
             let (grads, _) = self.net.backward(cache, dz, true, false);
             self.opt.step(self.net.params_mut(), grads);

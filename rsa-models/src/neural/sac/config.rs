@@ -87,13 +87,16 @@ impl Default for SacConfig {
     }
 }
 
-
 impl SacConfig {
     /// Checks every field, naming the field and the allowed values on failure.
     pub fn validate(&self) -> Result<(), ModelError> {
         self.actor.validate("sac.actor")?;
         self.critic.validate("sac.critic")?;
-        for (name, v) in [("sac.actor_lr", self.actor_lr), ("sac.critic_lr", self.critic_lr), ("sac.alpha_lr", self.alpha_lr)] {
+        for (name, v) in [
+            ("sac.actor_lr", self.actor_lr),
+            ("sac.critic_lr", self.critic_lr),
+            ("sac.alpha_lr", self.alpha_lr),
+        ] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(config_error(name, v, "must be a positive finite number"));
             }
@@ -119,10 +122,18 @@ impl SacConfig {
         }
         match &self.temperature {
             Temperature::Auto { initial, .. } if !(*initial > 0.0 && initial.is_finite()) => {
-                return Err(config_error("sac.temperature.initial", initial, "must be a positive finite number"));
+                return Err(config_error(
+                    "sac.temperature.initial",
+                    initial,
+                    "must be a positive finite number",
+                ));
             }
             Temperature::Fixed { value } if !(*value >= 0.0 && value.is_finite()) => {
-                return Err(config_error("sac.temperature.value", value, "must be a non-negative finite number"));
+                return Err(config_error(
+                    "sac.temperature.value",
+                    value,
+                    "must be a non-negative finite number",
+                ));
             }
             _ => {}
         }
@@ -130,10 +141,20 @@ impl SacConfig {
     }
 
     /// Builds the learner for the given dimensions; `seed` fixes weights and every random draw.
-    pub fn init(&self, state_dim: usize, goal_dim: usize, action_dim: usize, seed: u64) -> Result<Sac, ModelError> {
+    pub fn init(
+        &self,
+        state_dim: usize,
+        goal_dim: usize,
+        action_dim: usize,
+        seed: u64,
+    ) -> Result<Sac, ModelError> {
         self.validate()?;
         if state_dim == 0 || action_dim == 0 {
-            return Err(config_error("sac dims", format!("state {state_dim}, action {action_dim}"), "must be at least 1"));
+            return Err(config_error(
+                "sac dims",
+                format!("state {state_dim}, action {action_dim}"),
+                "must be at least 1",
+            ));
         }
         Sac::new(self.clone(), state_dim, goal_dim, action_dim, seed)
     }

@@ -171,7 +171,11 @@ impl Sac {
         assert_eq!(b.dims.goal, gd, "sac.update: batch goal dim");
         assert_eq!(b.dims.action, ad, "sac.update: batch action dim");
         if let Some(i) = b.rewards.iter().position(|r| !r.is_finite()) {
-            return Err(ModelError::NonFinite { what: "sac.update rewards", index: i, value: f64::from(b.rewards[i]) });
+            return Err(ModelError::NonFinite {
+                what: "sac.update rewards",
+                index: i,
+                value: f64::from(b.rewards[i]),
+            });
         }
         let alpha = self.alpha();
         let obs = sd + gd;
@@ -236,7 +240,11 @@ impl Sac {
         self.updates += 1;
         self.host_stale = true;
         if !critic_loss.is_finite() {
-            return Err(ModelError::NonFinite { what: "sac critic loss", index: 0, value: f64::from(critic_loss) });
+            return Err(ModelError::NonFinite {
+                what: "sac critic loss",
+                index: 0,
+                value: f64::from(critic_loss),
+            });
         }
         Ok(Stats::new()
             .with("losses/critic", f64::from(critic_loss))
@@ -305,7 +313,13 @@ impl Learner for Sac {
     }
 
     #[track_caller]
-    fn q_value(&mut self, states: &[f32], goals: &[f32], actions: &[f32], out: &mut [f32]) -> Result<(), ModelError> {
+    fn q_value(
+        &mut self,
+        states: &[f32],
+        goals: &[f32],
+        actions: &[f32],
+        out: &mut [f32],
+    ) -> Result<(), ModelError> {
         let (sd, gd, ad) = (self.state_dim, self.goal_dim, self.action_dim);
         let n = out.len();
         assert_eq!(states.len(), n * sd, "sac.q_value: states must be n x state_dim");

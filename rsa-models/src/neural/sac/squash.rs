@@ -46,10 +46,12 @@ impl Squashed {
         let a2 = self.action.clone().square();
         let one_minus = a2.clone().neg().add_scalar(1.0);
         // d/du of alpha * (-ln(1 - a^2 + eps)) through a = tanh(u), and of -Q.
-        let d_squash = (self.action.clone().mul_scalar(2.0) * one_minus.clone()) / a2.neg().add_scalar(1.0 + SQUASH_EPS);
+        let d_squash =
+            (self.action.clone().mul_scalar(2.0) * one_minus.clone()) / a2.neg().add_scalar(1.0 + SQUASH_EPS);
         let du = (d_squash.mul_scalar(alpha) - dq_da * one_minus).div_scalar(n);
         // u = mu + sigma eps: du/dmu = 1, du/dlog sigma = sigma eps; the Gaussian term adds -alpha.
-        let dlog_std = ((du.clone() * self.eps.clone() * self.std.clone()).sub_scalar(alpha / n)) * self.in_range.clone();
+        let dlog_std = ((du.clone() * self.eps.clone() * self.std.clone()).sub_scalar(alpha / n))
+            * self.in_range.clone();
         T3::cat(vec![du, dlog_std], 2)
     }
 }
@@ -61,7 +63,8 @@ mod tests {
 
     /// `L(head) = mean_b(alpha ln pi - Q(a))` with `Q(a) = sum_j w_j a_j^2` (so dQ/da = 2 w a).
     fn loss(head: &[f32], eps: &[f32], n: usize, a_dim: usize, alpha: f32, w: &[f32]) -> f64 {
-        let s = sample(backend::tensor(head, [1, n, 2 * a_dim]), backend::tensor(eps, [1, n, a_dim]), -5.0, 2.0);
+        let s =
+            sample(backend::tensor(head, [1, n, 2 * a_dim]), backend::tensor(eps, [1, n, a_dim]), -5.0, 2.0);
         let a = backend::to_vec(&s.action);
         let lp = backend::to_vec(&s.log_prob);
         let mut l = 0.0;
@@ -80,7 +83,12 @@ mod tests {
         head[2 * a_dim - 1] = 3.0; // one log-std above the clamp: zero gradient there
         let eps: Vec<f32> = (0..n * a_dim).map(|_| rsa_core::normal(&mut rng)).collect();
         let w = [0.7f32, -0.4];
-        let s = sample(backend::tensor(&head, [1, n, 2 * a_dim]), backend::tensor(&eps, [1, n, a_dim]), -5.0, 2.0);
+        let s = sample(
+            backend::tensor(&head, [1, n, 2 * a_dim]),
+            backend::tensor(&eps, [1, n, a_dim]),
+            -5.0,
+            2.0,
+        );
         let a = backend::to_vec(&s.action);
         let dq: Vec<f32> = (0..n * a_dim).map(|i| 2.0 * w[i % a_dim] * a[i]).collect();
         let g = backend::to_vec(&s.head_grad(backend::tensor(&dq, [1, n, a_dim]), alpha));
@@ -90,7 +98,8 @@ mod tests {
             p[i] += h;
             let mut m = head.clone();
             m[i] -= h;
-            let fd = (loss(&p, &eps, n, a_dim, alpha, &w) - loss(&m, &eps, n, a_dim, alpha, &w)) / (2.0 * f64::from(h));
+            let fd = (loss(&p, &eps, n, a_dim, alpha, &w) - loss(&m, &eps, n, a_dim, alpha, &w))
+                / (2.0 * f64::from(h));
             let an = f64::from(g[i]);
             assert!((fd - an).abs() < 2e-3 + 2e-2 * fd.abs(), "head[{i}]: fd {fd} vs analytic {an}");
         }
