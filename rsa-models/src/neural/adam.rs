@@ -5,7 +5,8 @@ use serde::{Deserialize, Serialize};
 use super::backend::{self, T3};
 use rsa_core::ModelError;
 
-/// Adam's moments for one parameter list.
+/// Adam's moments for one parameter list, kept in host memory: one fused pass per parameter
+/// updates `m`, `v` and the parameter (a dozen separate tensor ops otherwise).
 #[derive(Clone)]
 pub(crate) struct Adam {
     lr: f32,
@@ -13,8 +14,8 @@ pub(crate) struct Adam {
     beta2: f32,
     eps: f32,
     t: u64,
-    m: Vec<T3>,
-    v: Vec<T3>,
+    m: Vec<Vec<f32>>,
+    v: Vec<Vec<f32>>,
 }
 
 /// Serialisable Adam state.
@@ -28,11 +29,11 @@ pub(crate) struct AdamState {
 impl Adam {
     /// Zero moments shaped like `params`, betas (0.9, 0.999), eps 1e-8.
     pub(crate) fn new(lr: f32, params: &[T3]) -> Self {
-        let zeros: Vec<T3> = params.iter().map(|p| backend::zeros(p.dims())).collect();
+        let zeros: Vec<Vec<f32>> = params.iter().map(|p| vec![0.0; p.dims().iter().product()]).collect();
         Self { lr, beta1: 0.9, beta2: 0.999, eps: 1e-8, t: 0, m: zeros.clone(), v: zeros }
     }
 
-    /// One step `params -= lr * m_hat / (sqrt(v_hat) + eps)`.
+    /// One step `params -= lr * m_hat / (sqrt(v_hat) + eps)` (PyTorch's bias correction).
     #[track_caller]
     pub(crate) fn step(&mut self, params: &mut [T3], grads: Vec<T3>) {
         assert_eq!(params.len(), grads.len(), "adam: one gradient per parameter");
@@ -42,37 +43,37 @@ impl Adam {
         let bc2 = 1.0 - self.beta2.powi(t);
         let step = self.lr * bc2.sqrt() / bc1;
         let eps_hat = self.eps * bc2.sqrt();
+        let (b1, b2) = (self.beta1, self.beta2);
         for (i, g) in grads.into_iter().enumerate() {
-            let m = self.m[i].clone().mul_scalar(self.beta1) + g.clone().mul_scalar(1.0 - self.beta1);
-            let v = self.v[i].clone().mul_scalar(self.beta2) + g.square().mul_scalar(1.0 - self.beta2);
-            let upd = m.clone() / v.clone().sqrt().add_scalar(eps_hat);
-            params[i] = params[i].clone() - upd.mul_scalar(step);
-            self.m[i] = m;
-            self.v[i] = v;
+            let shape = params[i].dims();
+            let g = g.into_data();
+            let Ok(g) = g.as_slice::<f32>() else { continue };
+            let mut p = backend::to_vec(&params[i]);
+            let (m, v) = (&mut self.m[i], &mut self.v[i]);
+            for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+                *m = b1 * *m + (1.0 - b1) * g;
+                *v = b2 * *v + (1.0 - b2) * g * g;
+                *p -= step * *m / (v.sqrt() + eps_hat);
+            }
+            params[i] = backend::tensor_from_vec(p, shape);
         }
     }
 
     /// The moments as plain vectors.
     pub(crate) fn state(&self) -> AdamState {
-        AdamState {
-            t: self.t,
-            m: self.m.iter().map(backend::to_vec).collect(),
-            v: self.v.iter().map(backend::to_vec).collect(),
-        }
+        AdamState { t: self.t, m: self.m.clone(), v: self.v.clone() }
     }
 
     /// Restores [`Adam::state`].
     pub(crate) fn load(&mut self, s: &AdamState) -> Result<(), ModelError> {
-        if s.m.len() != self.m.len() || s.v.len() != self.v.len() {
-            return Err(ModelError::Checkpoint("adam: moment count differs from the model".into()));
+        let same = |a: &[Vec<f32>], b: &[Vec<f32>]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.len() == y.len())
+        };
+        if !same(&self.m, &s.m) || !same(&self.v, &s.v) {
+            return Err(ModelError::Checkpoint("adam: moment shapes differ from the model".into()));
         }
-        for (dst, src) in self.m.iter_mut().chain(self.v.iter_mut()).zip(s.m.iter().chain(&s.v)) {
-            let shape = dst.dims();
-            if src.len() != shape.iter().product::<usize>() {
-                return Err(ModelError::Checkpoint("adam: moment shape differs from the model".into()));
-            }
-            *dst = backend::tensor(src, shape);
-        }
+        self.m.clone_from(&s.m);
+        self.v.clone_from(&s.v);
         self.t = s.t;
         Ok(())
     }

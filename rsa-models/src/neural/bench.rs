@@ -77,6 +77,19 @@ pub struct LearnerBenchReport {
     pub peak_matmul_size: usize,
     /// `achieved_gflops / peak_matmul_gflops`.
     pub share_of_peak: f64,
+    /// Updates per second of process CPU time (user + system, from `/proc/self/stat`; Linux only).
+    /// Robust to other processes sharing the cores, unlike `updates_per_sec`.
+    pub updates_per_cpu_sec: Option<f64>,
+}
+
+/// Process CPU time (user + system) in seconds, from `/proc/self/stat` (Linux), else `None`.
+fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0) // USER_HZ is 100 on Linux
 }
 
 /// Best GFLOP/s of a square matmul of each size in `sizes` (burn flex, this thread budget).
@@ -136,11 +149,16 @@ pub fn bench_sac(cfg: LearnerBenchConfig) -> Result<LearnerBenchReport, ModelErr
     for i in 0..cfg.warmup {
         sac.update(&batches[i % batches.len()])?;
     }
+    let cpu0 = process_cpu_seconds();
     let t = Instant::now();
     for i in 0..cfg.updates {
         sac.update(&batches[i % batches.len()])?;
     }
     let secs = t.elapsed().as_secs_f64();
+    let cpu = match (cpu0, process_cpu_seconds()) {
+        (Some(a), Some(b)) if b > a => Some(b - a),
+        _ => None,
+    };
     let threads = Threads::new(cfg.threads)?;
     let (peak, peak_n) = peak_matmul_gflops(&threads, &[256, 512, 1024]);
     let flops = 2.0 * sac.macs_per_update(cfg.batch) as f64;
@@ -159,5 +177,6 @@ pub fn bench_sac(cfg: LearnerBenchConfig) -> Result<LearnerBenchReport, ModelErr
         peak_matmul_gflops: peak,
         peak_matmul_size: peak_n,
         share_of_peak: if peak > 0.0 { achieved / peak } else { 0.0 },
+        updates_per_cpu_sec: cpu.map(|c| cfg.updates as f64 / c),
     })
 }
