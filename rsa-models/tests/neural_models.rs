@@ -4,6 +4,7 @@
 mod neural {
     use rsa_core::testing::{check_estimator, check_explorer, check_successor_features};
     use rsa_core::{Checkpoint, Explorer, PairBatch, ReachabilityEstimator, SfBatch, SuccessorFeatures};
+    use rsa_models::linear::{FeatureMapConfig, IdentityConfig, LinearSfConfig, LstdMemory};
     use rsa_models::neural::{MlpConfig, MlpSfConfig, MlpSieConfig, RndConfig};
 
     fn sie_cfg() -> MlpSieConfig {
@@ -152,6 +153,32 @@ mod neural {
         eprintln!("psi {psi:?} vs closed form {truth:?}");
         for i in 0..N {
             assert!((f64::from(psi[i]) - truth[i]).abs() < 0.1, "psi[{i}] = {} vs {}", psi[i], truth[i]);
+        }
+        // LinearSf (LSTD, tabular identity features) on the same transitions agrees.
+        let lin_cfg = LinearSfConfig {
+            gamma: f64::from(GAMMA),
+            input_indices: Some((0..N).collect()),
+            features: FeatureMapConfig::Identity(IdentityConfig { bias: false }),
+            ridge: 0.0,
+            memory: LstdMemory::Window { len: 1000 },
+            shrink_to_mean: false,
+            ..LinearSfConfig::default()
+        };
+        let mut lin = lin_cfg.init(N, 1, 0).expect("linear sf");
+        let b = SfBatch {
+            n,
+            states: &s,
+            actions: &zeros,
+            phi: &phi,
+            next_states: &s2,
+            next_actions: &zeros,
+            dones: &zeros,
+        };
+        lin.update(b).expect("lstd");
+        let mut psi_lin = vec![0.0; N];
+        lin.predict(&eye, &[0.0; N], &mut psi_lin);
+        for i in 0..N {
+            assert!((psi[i] - psi_lin[i]).abs() < 0.1, "psi[{i}] = {} vs LinearSf {}", psi[i], psi_lin[i]);
         }
         // The absorbing (irreversible) state is the one with psi near zero.
         assert!(psi[N - 1] < 0.1 * psi[0]);
