@@ -156,6 +156,16 @@ mod neural {
         let mut a = vec![0.0; 64];
         x.act_batch(&s, &s, ActMode::Explore, &mut a);
         assert!(a.iter().all(|v| (-1.0..=1.0).contains(v)));
+        // The batched tensor path and the per-row host path give the same greedy actions.
+        let mut batched = vec![0.0; 64];
+        x.act_batch(&s, &s, ActMode::Greedy, &mut batched);
+        for i in 0..32 {
+            let mut one = [0.0; 2];
+            x.act(&s[2 * i..2 * i + 2], &s[2 * i..2 * i + 2], ActMode::Greedy, &mut one);
+            for j in 0..2 {
+                assert!((one[j] - batched[2 * i + j]).abs() < 1e-5, "row {i}: {one:?} vs batched");
+            }
+        }
         let mut q = vec![0.0; 32];
         x.q_value(&s, &s, &a, &mut q).expect("q");
         assert!(q.iter().all(|v| v.is_finite()));

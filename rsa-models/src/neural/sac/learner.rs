@@ -9,6 +9,10 @@ use crate::neural::backend::{self, T3, Threads};
 use crate::neural::mlp::{HostMlp, Mlp, MlpState};
 use rsa_core::{ActMode, Checkpoint, Learner, ModelError, Policy, Rng, Stats, TransitionBatch};
 
+/// Up to this many rows, acting runs on the host mirror (no tensors, no allocation); above it the
+/// batched tensor path is faster.
+const HOST_ROWS: usize = 8;
+
 /// Soft actor-critic, goal-conditioned: actor `pi(a | s, g)`, twin critics `Q_k(s, g, a)` (one
 /// ensemble, one batched matmul per layer), Polyak targets, learnt temperature. Acts in `[-1, 1]^A`.
 #[derive(Clone)]
@@ -255,9 +259,34 @@ impl Sac {
             .with("charts/q_pi", f64::from(q_pi_mean)))
     }
 
+    /// Batched acting through the tensor path (large `n`, e.g. next actions for a minibatch).
+    fn act_tensor(&mut self, states: &[f32], goals: &[f32], mode: ActMode, actions: &mut [f32]) {
+        let (sd, gd, ad) = (self.state_dim, self.goal_dim, self.action_dim);
+        let n = actions.len() / ad;
+        Self::concat_rows(&[(states, sd), (goals, gd)], n, &mut self.scratch_sg);
+        let x = backend::tensor(&self.scratch_sg, [1, n, sd + gd]);
+        let eps = match mode {
+            ActMode::Greedy => backend::zeros([1, n, ad]),
+            ActMode::Explore => {
+                Self::fill_normal(&mut self.act_rng, &mut self.scratch_eps, n * ad);
+                backend::tensor(&self.scratch_eps, [1, n, ad])
+            }
+        };
+        let (lo, hi) = (self.cfg.log_std_min, self.cfg.log_std_max);
+        let threads = self.threads.clone();
+        let actor = &self.actor;
+        threads.run(|| {
+            let (head, _) = actor.forward(x, false);
+            backend::copy_to(squash::sample(head, eps, lo, hi).action, actions);
+        });
+    }
+
     fn act_rows(&mut self, states: &[f32], goals: &[f32], mode: ActMode, actions: &mut [f32]) {
         let (sd, gd, ad) = (self.state_dim, self.goal_dim, self.action_dim);
         let n = actions.len() / ad;
+        if n > HOST_ROWS {
+            return self.act_tensor(states, goals, mode, actions);
+        }
         if self.host_stale {
             self.host_actor.refresh(&self.actor, 0);
             self.host_stale = false;
