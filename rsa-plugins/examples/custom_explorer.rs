@@ -96,9 +96,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         [reset_policy]
         kind = "uniform"
         [estimator]
-        kind = "constant"
+        kind = "logistic-sie"
         [successor_features]
-        kind = "constant"
+        kind = "linear-sf"
         [explorer]
         kind = "distance-bonus"
         scale = 2.0

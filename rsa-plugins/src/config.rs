@@ -154,7 +154,7 @@ impl ExperimentConfig {
 
 /// Writes floats that are exactly `f32` values with their shortest `f32` digits (`0.1`, not
 /// `0.10000000149011612`); parsing them back gives the same `f32`.
-fn shortest_floats(v: &mut toml::Value) {
+pub(crate) fn shortest_floats(v: &mut toml::Value) {
     match v {
         toml::Value::Float(f) => {
             let g = *f as f32;
@@ -164,7 +164,7 @@ fn shortest_floats(v: &mut toml::Value) {
                 *f = short;
             }
         }
-        toml::Value::Table(t) => t.values_mut().for_each(shortest_floats),
+        toml::Value::Table(t) => t.iter_mut().for_each(|(_, v)| shortest_floats(v)),
         toml::Value::Array(a) => a.iter_mut().for_each(shortest_floats),
         _ => {}
     }

@@ -241,7 +241,12 @@ pub fn parse_params<C: PluginConfig>(field: &str, params: &toml::Table) -> Resul
 fn resolver<C: PluginConfig>() -> Resolve {
     Arc::new(|field, params| {
         let c: C = parse_params(field, params)?;
-        toml::Table::try_from(c).map_err(|e| PluginError::Parse(e.to_string()))
+        let mut v = toml::Value::try_from(c).map_err(|e| PluginError::Parse(e.to_string()))?;
+        crate::config::shortest_floats(&mut v);
+        match v {
+            toml::Value::Table(t) => Ok(t),
+            other => Err(PluginError::Parse(format!("[{field}] parameters are not a table: {other}"))),
+        }
     })
 }
 

@@ -1,6 +1,8 @@
 //! Registration of every built-in plugin, one file per crate of origin.
 
 mod core;
+mod linear;
+mod neural;
 mod rsa;
 
 use crate::{PluginError, Registry};
@@ -9,5 +11,7 @@ use crate::{PluginError, Registry};
 pub fn register_all(r: &mut Registry) -> Result<(), PluginError> {
     core::register(r)?;
     rsa::register(r)?;
+    linear::register(r)?;
+    neural::register(r)?;
     Ok(())
 }

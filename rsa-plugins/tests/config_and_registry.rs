@@ -1,0 +1,192 @@
+//! The config schema and the registry: round trips, every validation error, user plugins.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rsa_core::{Checkpoint, Explorer, ModelError, Stats};
+use rsa_plugins::{ExperimentConfig, PluginConfig, PluginError, PluginKind, Registry};
+use serde::{Deserialize, Serialize};
+
+const SMALL: &str = r#"
+[task]
+kind = "toy-room"
+[algorithm]
+kind = "rsa"
+t_forward = 20
+t_reset = 20
+[forward_policy]
+kind = "uniform"
+[reset_policy]
+kind = "uniform"
+[estimator]
+kind = "logistic-sie"
+[successor_features]
+kind = "linear-sf"
+[explorer]
+kind = "count"
+"#;
+
+fn load(text: &str, sets: &[&str]) -> Result<ExperimentConfig, PluginError> {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    ExperimentConfig::load(text, &sets, &Registry::with_builtins())
+}
+
+#[test]
+fn default_config_round_trips() {
+    let reg = Registry::with_builtins();
+    let cfg = ExperimentConfig::default_resolved(&reg).unwrap();
+    let text = cfg.to_toml().unwrap();
+    let again = ExperimentConfig::load(&text, &[], &reg).unwrap();
+    assert_eq!(cfg, again);
+    assert_eq!(text, again.to_toml().unwrap());
+}
+
+#[test]
+fn resolved_config_carries_plugin_defaults_and_overrides() {
+    let cfg = load(SMALL, &["algorithm.lambda2=0.7", "explorer.cell_size=[0.1]", "seed=5"]).unwrap();
+    assert_eq!(cfg.seed, 5);
+    assert_eq!(cfg.algorithm.params["lambda2"].as_float(), Some(0.7));
+    assert_eq!(cfg.algorithm.params["lambda1"].as_float(), Some(0.2), "defaults merged in");
+    assert!(cfg.estimator.as_ref().unwrap().params.contains_key("l2"));
+    let text = cfg.to_toml().unwrap();
+    assert!(text.contains("lambda2 = 0.7"), "{text}");
+}
+
+#[test]
+fn unknown_top_level_field_is_rejected() {
+    let err = load(&format!("{SMALL}\nbogus = 1\n"), &[]).unwrap_err().to_string();
+    assert!(err.contains("bogus"), "{err}");
+}
+
+#[test]
+fn unknown_plugin_field_is_rejected_with_section() {
+    let err = load(SMALL, &["explorer.cell_sise=[0.1]"]).unwrap_err().to_string();
+    assert!(err.contains("cell_sise") && err.contains("[explorer]"), "{err}");
+}
+
+#[test]
+fn unknown_plugin_lists_the_known_ones_and_suggests() {
+    let err = load(SMALL, &["explorer.kind=cunt"]).unwrap_err();
+    match &err {
+        PluginError::UnknownPlugin { field, known, suggestion, .. } => {
+            assert_eq!(field, "explorer.kind");
+            assert!(known.contains(&"count".to_string()) && known.contains(&"linear-rnd".to_string()));
+            assert_eq!(suggestion.as_deref(), Some("count"));
+        }
+        other => panic!("wrong error {other}"),
+    }
+    let msg = err.to_string();
+    assert!(msg.contains("registered: ") && msg.contains("count"), "{msg}");
+    let err = load(SMALL, &["task.kind=mars"]).unwrap_err().to_string();
+    assert!(err.contains("task.kind") && err.contains("toy-room"), "{err}");
+}
+
+#[test]
+fn lambda_order_is_validated() {
+    for sets in [["algorithm.lambda1=0.9"], ["algorithm.lambda2=1.5"], ["algorithm.lambda1=-0.1"]] {
+        let err = load(SMALL, &sets).unwrap_err();
+        match &err {
+            PluginError::Invalid { field, allowed, .. } => {
+                assert_eq!(field, "algorithm.lambda1");
+                assert!(allowed.contains("lambda1 < lambda2"), "{allowed}");
+            }
+            other => panic!("{sets:?}: wrong error {other}"),
+        }
+    }
+}
+
+#[test]
+fn positive_horizons_are_validated() {
+    for (set, field) in [
+        ("algorithm.t_forward=0", "algorithm.t_forward"),
+        ("eval.horizon=0", "eval.horizon"),
+        ("train.eval_every=0", "train.eval_every"),
+    ] {
+        match load(SMALL, &[set]).unwrap_err() {
+            PluginError::Invalid { field: f, .. } => assert_eq!(f, field),
+            other => panic!("{set}: wrong error {other}"),
+        }
+    }
+}
+
+#[test]
+fn missing_component_section_names_it() {
+    let text = SMALL.replace("[explorer]\nkind = \"count\"\n", "");
+    let cfg = load(&text, &[]).unwrap();
+    let err = rsa_plugins::Experiment::build(&cfg, &Registry::with_builtins(), None, false)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("[explorer]") && err.contains("count"), "{err}");
+}
+
+#[test]
+fn builtins_cover_every_kind() {
+    let reg = Registry::with_builtins();
+    for kind in PluginKind::ALL {
+        assert!(!reg.names(kind).is_empty(), "no built-in {}", kind.name());
+    }
+    let mut r = Registry::with_builtins();
+    let dup = r.add_explorer::<Probe>("count", "again", |_, _| unreachable!());
+    assert!(matches!(dup, Err(PluginError::Duplicate { .. })));
+}
+
+/// A user explorer counting its calls.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct Probe {
+    weight: f32,
+}
+impl PluginConfig for Probe {}
+
+#[derive(Clone)]
+struct ProbeExplorer {
+    dim: usize,
+    weight: f32,
+    calls: Arc<AtomicUsize>,
+}
+impl Checkpoint for ProbeExplorer {
+    fn save_state(&self) -> Result<Vec<u8>, ModelError> {
+        Ok(vec![])
+    }
+    fn load_state(&mut self, _: &[u8]) -> Result<(), ModelError> {
+        Ok(())
+    }
+}
+impl Explorer for ProbeExplorer {
+    fn input_dim(&self) -> usize {
+        self.dim
+    }
+    fn bonus(&mut self, _s: &[f32], out: &mut [f32]) {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        out.fill(self.weight);
+    }
+    fn update(&mut self, _s: &[f32]) -> Result<Stats, ModelError> {
+        Ok(Stats::new())
+    }
+}
+
+#[test]
+fn custom_explorer_is_built_from_toml_and_called() {
+    let calls = Arc::new(AtomicUsize::new(0));
+    let seen_weight = Arc::new(AtomicUsize::new(0));
+    let mut reg = Registry::with_builtins();
+    let (c, w) = (calls.clone(), seen_weight.clone());
+    reg.add_explorer::<Probe>("probe", "counts calls", move |cfg, ctx| {
+        w.store((cfg.weight * 100.0) as usize, Ordering::Relaxed);
+        Ok(Box::new(ProbeExplorer { dim: ctx.task.spec.state_dim, weight: cfg.weight, calls: c.clone() }))
+    })
+    .unwrap();
+    // Without the SIE band the reset phase has a drawn length, so the reset policy (and its
+    // explorer) acts from the first iteration on.
+    let text = SMALL
+        .replace("kind = \"count\"", "kind = \"probe\"\nweight = 0.25")
+        .replace("kind = \"rsa\"", "kind = \"rsa-no-sie\"");
+    let cfg = ExperimentConfig::load(&text, &["train.steps=300".into(), "train.eval_every=300".into()], &reg)
+        .unwrap();
+    let mut exp = rsa_plugins::Experiment::build(&cfg, &reg, None, false).unwrap();
+    let summary = exp.trainer.run(&mut ()).unwrap();
+    assert_eq!(summary.env_steps, 300);
+    assert_eq!(seen_weight.load(Ordering::Relaxed), 25, "params reached the constructor");
+    assert!(calls.load(Ordering::Relaxed) > 0, "the explorer was never called");
+}
