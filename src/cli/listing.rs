@@ -16,7 +16,7 @@ pub fn plugins(registry: &Registry) {
 
 /// Prints each task with its dimensions and success criterion.
 pub fn tasks(registry: &Registry) -> Result<(), CliError> {
-    println!("{:<20} {:>5} {:>5} {:>6}  {}", "task", "state", "goal", "action", "description");
+    println!("{:<20} {:>5} {:>5} {:>6}  description", "task", "state", "goal", "action");
     for s in registry.specs(PluginKind::Task) {
         let f = registry.build_task(&PluginSection::named(&s.name))?;
         let spec = f.spec();

@@ -168,14 +168,14 @@ impl Trainer {
                 self.manual_reset(ResetCause::Irreversible)?;
             }
             let t = self.state.env_step;
-            if t % 200 == 0 {
+            if t.is_multiple_of(200) {
                 progress.update(&info(self, &started));
             }
-            if t % self.cfg.eval_every == 0 || t == self.cfg.steps {
+            if t.is_multiple_of(self.cfg.eval_every) || t == self.cfg.steps {
                 self.evaluate(wall0 + started.elapsed().as_secs_f64())?;
                 progress.evaluated(&info(self, &started));
             }
-            if self.cfg.checkpoint_every > 0 && t % self.cfg.checkpoint_every == 0 {
+            if self.cfg.checkpoint_every > 0 && t.is_multiple_of(self.cfg.checkpoint_every) {
                 self.state.wall_time_s = wall0 + started.elapsed().as_secs_f64();
                 self.save_checkpoint()?;
             }

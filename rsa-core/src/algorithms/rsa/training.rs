@@ -76,23 +76,23 @@ impl Rsa {
         }
         if self.cfg.use_sf {
             let due = match self.psi.data_request() {
-                DataRequest::Minibatch { .. } => t % self.cfg.sf_train_every == 0,
-                DataRequest::Window { .. } => t % self.cfg.sf_refit_every == 0,
+                DataRequest::Minibatch { .. } => t.is_multiple_of(self.cfg.sf_train_every),
+                DataRequest::Window { .. } => t.is_multiple_of(self.cfg.sf_refit_every),
             };
             if due && self.sf_data.len() >= 64 {
                 stats.extend(&self.train_psi()?);
             }
-            if t >= self.cfg.sf_warmup && t % self.cfg.psi_quantile_every == 0 {
+            if t >= self.cfg.sf_warmup && t.is_multiple_of(self.cfg.psi_quantile_every) {
                 self.update_psi_quantile();
             }
         }
         if self.cfg.use_sie && self.b_f.len() >= self.cfg.sie_warmup {
             match self.sie.data_request() {
-                DataRequest::Minibatch { size } if t % self.cfg.sie_train_every == 0 => {
+                DataRequest::Minibatch { size } if t.is_multiple_of(self.cfg.sie_train_every) => {
                     let batch = self.b_f.minibatch(size, &mut self.rng);
                     stats.extend(&self.sie.fit(batch)?);
                 }
-                DataRequest::Window { len } if t % self.cfg.sie_refit_every == 0 => {
+                DataRequest::Window { len } if t.is_multiple_of(self.cfg.sie_refit_every) => {
                     let batch = self.b_f.window(len);
                     stats.extend(&self.sie.fit(batch)?);
                 }
