@@ -1,1 +1,12 @@
 //! rsa-envs-bullet: the tasks of the paper on Debian's Bullet, through a small C++ shim.
+//!
+//! The point maze ([`PointMaze`], tasks `point-imaze` and `point-imaze-trap`) is built from a
+//! GR-style text map ([`MazeMap`] -> [`MazeLayout`]) into a Bullet [`World`]. All `unsafe` code lives
+//! in the private `ffi` module; everything else is safe Rust.
+
+mod error;
+#[allow(unsafe_code)]
+mod ffi;
+
+pub use error::Error;
+pub use ffi::{BodyId, BodyState, PointParams, Real, SphereDesc, Status, World};
