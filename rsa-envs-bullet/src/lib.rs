@@ -10,3 +10,8 @@ mod ffi;
 
 pub use error::Error;
 pub use ffi::{BodyId, BodyState, PointParams, Real, SphereDesc, Status, World};
+mod maze;
+mod point_maze;
+
+pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
+pub use point_maze::{PointMaze, PointMazeConfig, PointMazeFactory};
