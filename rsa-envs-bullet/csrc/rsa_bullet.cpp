@@ -1,7 +1,9 @@
 // rsa_bullet.cpp: the C++ side of the rsa Bullet shim. Every entry point catches all exceptions.
 #include "rsa_bullet.h"
 
+#include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
 #include <btBulletDynamicsCommon.h>
+
 
 #include <chrono>
 #include <cmath>
@@ -25,6 +27,16 @@ void disable_bullet_profiler() {
     });
 }
 
+// Bullet's default pools hold 4096 manifolds and 4096 collision algorithms (about 4 MB to
+// allocate and zero per world); a maze scene needs a handful, and a pool overflow falls back to
+// the heap, so small pools make building a world (every reset) about 1 ms cheaper.
+btDefaultCollisionConstructionInfo small_pools() {
+    btDefaultCollisionConstructionInfo info;
+    info.m_defaultMaxPersistentManifoldPoolSize = 64;
+    info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+    return info;
+}
+
 bool finite3(const btVector3 &v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 bool finite_n(const rsa_real *p, int n) {
@@ -38,6 +50,10 @@ bool finite_n(const rsa_real *p, int n) {
 
 struct rsa_world {
     btDefaultCollisionConfiguration config;
+    // Bullet's default configuration sends sphere-box pairs through GJK; the analytic
+    // sphere-box algorithm gives the same single contact several times faster.
+    btSphereBoxCollisionAlgorithm::CreateFunc sphere_box;
+    btSphereBoxCollisionAlgorithm::CreateFunc box_sphere;
     btCollisionDispatcher dispatcher;
     btDbvtBroadphase broadphase;
     btSequentialImpulseConstraintSolver solver;
@@ -45,9 +61,12 @@ struct rsa_world {
     std::vector<std::unique_ptr<btCollisionShape>> shapes;
     std::vector<std::unique_ptr<btRigidBody>> bodies;
 
-    rsa_world() : dispatcher(&config), world(&dispatcher, &broadphase, &solver, &config) {
+    rsa_world() : config(small_pools()), dispatcher(&config), world(&dispatcher, &broadphase, &solver, &config) {
         // Static boxes never move: skip their AABB update every step.
         world.setForceUpdateAllAabbs(false);
+        box_sphere.m_swapped = true;
+        dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &sphere_box);
+        dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE, &box_sphere);
     }
 
     ~rsa_world() {
@@ -136,7 +155,11 @@ int32_t rsa_world_add_sphere(rsa_world *world, const rsa_sphere_desc *desc, int3
         info.m_friction = desc->friction;
         info.m_restitution = desc->restitution;
         auto body = std::make_unique<btRigidBody>(info);
-        if (desc->no_rotation) body->setAngularFactor(btVector3(0, 0, 0));
+        if (desc->no_rotation) {
+            body->setAngularFactor(btVector3(0, 0, 0));
+            // No rotation: the gyroscopic term is zero, skip computing it.
+            body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+        }
         // A sleeping body ignores applied forces; the agent must always respond.
         body->setActivationState(DISABLE_DEACTIVATION);
         *out_id = world->add(std::move(shape), std::move(body));

@@ -15,3 +15,6 @@ mod point_maze;
 
 pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
 pub use point_maze::{PointMaze, PointMazeConfig, PointMazeFactory};
+mod bench;
+
+pub use bench::{BenchOptions, EnvBenchReport, bench_env};

@@ -95,6 +95,13 @@ impl PointMaze {
         }
     }
 
+    /// The engine's own limit on this scene: `n_steps` control steps looped in C++ with
+    /// pseudo-random actions (see [`World::bench_bare`]); returns the elapsed seconds.
+    pub fn bench_bare(&mut self, n_steps: u64, seed: u64) -> Result<f64, EnvError> {
+        let to_env = |e: Error| e.into_env_error(&self.shared.spec.name);
+        self.world.bench_bare(self.agent, &self.params, n_steps, seed).map_err(to_env)
+    }
+
     /// Corrupts the agent's velocity (tests of blow-up handling only).
     #[cfg(test)]
     pub(crate) fn inject_velocity(&mut self, vel: [Real; 3]) {

@@ -1,0 +1,109 @@
+//! `rsa bench env`: env steps per second with random actions beside the bare Bullet step rate.
+
+use crate::{PointMazeConfig, PointMazeFactory, Real};
+use rand::RngExt;
+use rsa_core::{EnvError, EnvFactory};
+use serde::Serialize;
+use std::time::Instant;
+
+/// What to measure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BenchOptions {
+    /// Env steps per timed run (default: 200_000).
+    pub steps: u64,
+    /// Overrides the task's frame skip (physics steps per env step) when set.
+    pub frame_skip: Option<u32>,
+    /// Timed runs of each loop; the report gives the median (default: 3).
+    pub repeats: usize,
+    /// Seed of the random actions and resets (default: 0).
+    pub seed: u64,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        Self { steps: 200_000, frame_skip: None, repeats: 3, seed: 0 }
+    }
+}
+
+/// The result of [`bench_env`] (serialised by `rsa bench env --json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvBenchReport {
+    /// Task name.
+    pub task: String,
+    /// Env steps per timed run.
+    pub steps: u64,
+    /// Physics steps per env step.
+    pub frame_skip: u32,
+    /// Physics time step in seconds.
+    pub dt: f32,
+    /// Scalar type of the linked Bullet build (`f32` or `f64`).
+    pub precision: &'static str,
+    /// Env steps per second through `dyn Env::step` with uniform random actions (median of the runs),
+    /// manual resets (when the agent falls into a pit) included.
+    pub env_steps_per_sec: f64,
+    /// Microseconds per env step.
+    pub env_us_per_step: f64,
+    /// The same scene's control steps per second looped inside C++ (the engine's own limit).
+    pub bare_steps_per_sec: f64,
+    /// Microseconds per bare control step.
+    pub bare_us_per_step: f64,
+    /// Env overhead over bare stepping: `100 * (env_us / bare_us - 1)`.
+    pub overhead_pct: f64,
+    /// Manual resets done during the timed env runs (all runs together).
+    pub manual_resets: u64,
+}
+
+/// Measures task `name` built from `cfg`: `opts.repeats` timed runs of `opts.steps` random-action
+/// env steps (a manual reset whenever the agent is irreversible, as a supervisor would), and as many
+/// runs of the bare C++ loop on a fresh world of the same scene. Single-threaded.
+pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Result<EnvBenchReport, EnvError> {
+    let cfg = match opts.frame_skip {
+        Some(k) => cfg.clone().with_frame_skip(k),
+        None => cfg.clone(),
+    };
+    let factory = PointMazeFactory::new(name, cfg.clone())?;
+    let repeats = opts.repeats.max(1);
+    let mut env_secs = Vec::with_capacity(repeats);
+    let mut bare_secs = Vec::with_capacity(repeats);
+    let mut manual_resets = 0;
+    for rep in 0..repeats {
+        let mut env = factory.make(opts.seed)?;
+        let mut rng = rsa_core::stream(opts.seed.wrapping_add(rep as u64), "bench-env");
+        let mut action = [0.0f32; 2];
+        let t0 = Instant::now();
+        for _ in 0..opts.steps {
+            action[0] = rng.random_range(-1.0..=1.0);
+            action[1] = rng.random_range(-1.0..=1.0);
+            env.step(&action)?;
+            if env.is_irreversible() {
+                env.manual_reset(&mut rng)?;
+                manual_resets += 1;
+            }
+        }
+        env_secs.push(t0.elapsed().as_secs_f64());
+
+        let mut maze = factory.make_maze()?;
+        bare_secs.push(maze.bench_bare(opts.steps, opts.seed.wrapping_add(rep as u64))?);
+    }
+    let env_s = median(&mut env_secs);
+    let bare_s = median(&mut bare_secs);
+    let n = opts.steps.max(1) as f64;
+    Ok(EnvBenchReport {
+        task: name.to_string(),
+        steps: opts.steps,
+        frame_skip: cfg.frame_skip,
+        dt: cfg.dt,
+        precision: if std::mem::size_of::<Real>() == 8 { "f64" } else { "f32" },
+        env_steps_per_sec: n / env_s,
+        env_us_per_step: 1e6 * env_s / n,
+        bare_steps_per_sec: n / bare_s,
+        bare_us_per_step: 1e6 * bare_s / n,
+        overhead_pct: 100.0 * (env_s / bare_s - 1.0),
+        manual_resets,
+    })
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
