@@ -46,6 +46,23 @@ bool finite_n(const rsa_real *p, int n) {
     return true;
 }
 
+// A dispatcher that gives every new contact manifold a fixed breaking threshold. Bullet's default
+// is relative to the shape (0.02 x the sphere's angular motion disc, about 2 mm here), so a
+// sphere moving 3 cm per physics step finds a wall only after it has sunk into it; a threshold
+// above the largest motion per step turns every approach into a speculative contact, which the
+// solver stops exactly at the surface.
+struct ThresholdDispatcher : public btCollisionDispatcher {
+    explicit ThresholdDispatcher(btCollisionConfiguration *config) : btCollisionDispatcher(config) {}
+
+    btPersistentManifold *getNewManifold(const btCollisionObject *b0, const btCollisionObject *b1) override {
+        btPersistentManifold *m = btCollisionDispatcher::getNewManifold(b0, b1);
+        if (m && threshold > 0) m->setContactBreakingThreshold(threshold);
+        return m;
+    }
+
+    btScalar threshold = 0;
+};
+
 }  // namespace
 
 struct rsa_world {
@@ -54,7 +71,7 @@ struct rsa_world {
     // sphere-box algorithm gives the same single contact several times faster.
     btSphereBoxCollisionAlgorithm::CreateFunc sphere_box;
     btSphereBoxCollisionAlgorithm::CreateFunc box_sphere;
-    btCollisionDispatcher dispatcher;
+    ThresholdDispatcher dispatcher;
     btDbvtBroadphase broadphase;
     btSequentialImpulseConstraintSolver solver;
     btDiscreteDynamicsWorld world;
@@ -118,6 +135,14 @@ void rsa_world_free(rsa_world *world) {
         delete world;
     } catch (...) {
     }
+}
+
+int32_t rsa_world_set_contact_threshold(rsa_world *world, rsa_real threshold) {
+    return guarded([&]() -> int32_t {
+        if (!world || !std::isfinite(threshold) || threshold < 0) return RSA_ERR_BAD_ARG;
+        world->dispatcher.threshold = threshold;
+        return RSA_OK;
+    });
 }
 
 int32_t rsa_world_add_static_box(rsa_world *world, const rsa_real *half, const rsa_real *center,

@@ -74,6 +74,13 @@ rsa_world *rsa_world_new(rsa_real gx, rsa_real gy, rsa_real gz);
 void rsa_world_free(rsa_world *world);
 
 /**
+ * Sets the contact breaking threshold (metres) of contacts created from now on: bodies closer than
+ * this get a (speculative) contact. 0 restores Bullet's shape-relative default. Set it above the
+ * largest distance a body moves in one physics step, or fast bodies sink into what they hit.
+ */
+int32_t rsa_world_set_contact_threshold(rsa_world *world, rsa_real threshold);
+
+/**
  * Adds a static axis-aligned box with half extents `half[3]` centred at `center[3]`.
  * Writes the new body id to `out_id`.
  */

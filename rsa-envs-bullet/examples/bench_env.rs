@@ -9,7 +9,8 @@ fn main() {
     let task = args.get(1).map_or("point-imaze", String::as_str);
     let steps = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(200_000);
     let frame_skip = args.get(3).and_then(|s| s.parse().ok());
-    let cfg = if task.ends_with("trap") { PointMazeConfig::trap_default() } else { PointMazeConfig::default() };
+    let cfg =
+        if task.ends_with("trap") { PointMazeConfig::trap_default() } else { PointMazeConfig::default() };
     let opts = BenchOptions { steps, frame_skip, ..BenchOptions::default() };
     match bench_env(task, &cfg, &opts) {
         Ok(r) => println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default()),

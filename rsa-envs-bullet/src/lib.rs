@@ -9,7 +9,7 @@ mod error;
 mod ffi;
 
 pub use error::Error;
-pub use ffi::{BodyId, BodyState, PointParams, Real, SphereDesc, Status, World};
+pub use ffi::{BodyId, BodyState, PointParams, Real, SphereDesc, Status, World, real_to_f32};
 mod maze;
 mod point_maze;
 

@@ -5,4 +5,4 @@ mod body_id;
 mod world;
 
 pub use body_id::BodyId;
-pub use world::{BodyState, PointParams, Real, SphereDesc, Status, World};
+pub use world::{BodyState, PointParams, Real, SphereDesc, Status, World, real_to_f32};

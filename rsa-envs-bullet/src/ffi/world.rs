@@ -61,7 +61,23 @@ pub struct BodyState {
     pub vel: [Real; 3],
 }
 
+/// Narrows a Bullet scalar to `f32` (a no-op on the single-precision build).
+#[allow(clippy::unnecessary_cast)] // `Real` is `f32` or `f64` depending on the build
+pub fn real_to_f32(v: Real) -> f32 {
+    v as f32
+}
+
 impl BodyState {
+    /// Position as `f32`.
+    pub fn pos_f32(&self) -> [f32; 3] {
+        self.pos.map(real_to_f32)
+    }
+
+    /// Velocity as `f32`.
+    pub fn vel_f32(&self) -> [f32; 3] {
+        self.vel.map(real_to_f32)
+    }
+
     fn from_flat(flat: &[Real; 6]) -> Self {
         Self { pos: [flat[0], flat[1], flat[2]], vel: [flat[3], flat[4], flat[5]] }
     }
@@ -138,6 +154,14 @@ impl World {
         }
     }
 
+    /// Contacts created from now on are kept (speculatively) while bodies are closer than
+    /// `threshold` metres; keep it above the largest motion per physics step. 0 = Bullet's default.
+    pub fn set_contact_threshold(&mut self, threshold: Real) -> Result<(), Error> {
+        // SAFETY: live, exclusively borrowed world; scalar argument.
+        let code = unsafe { sys::rsa_world_set_contact_threshold(self.raw.as_ptr(), threshold) };
+        check("rsa_world_set_contact_threshold", code)
+    }
+
     /// Adds a static axis-aligned box of half extents `half` centred at `center`.
     pub fn add_static_box(
         &mut self,
@@ -190,8 +214,9 @@ impl World {
     /// Teleports a body: position, linear velocity, zero rotation, forces and cached contacts cleared.
     pub fn set_body_state(&mut self, id: BodyId, state: &BodyState) -> Result<(), Error> {
         // SAFETY: live, exclusively borrowed world; both arrays hold 3 reals.
-        let code =
-            unsafe { sys::rsa_body_set_state(self.raw.as_ptr(), id.0, state.pos.as_ptr(), state.vel.as_ptr()) };
+        let code = unsafe {
+            sys::rsa_body_set_state(self.raw.as_ptr(), id.0, state.pos.as_ptr(), state.vel.as_ptr())
+        };
         check("rsa_body_set_state", code)
     }
 
@@ -233,7 +258,13 @@ impl World {
         // SAFETY: live, exclusively borrowed world; `action` holds 2 reals, `raw_params` is a valid
         // struct, `flat` has room for 6 reals; all live for the call.
         let code = unsafe {
-            sys::rsa_world_step_point(self.raw.as_ptr(), id.0, action.as_ptr(), &raw_params, flat.as_mut_ptr())
+            sys::rsa_world_step_point(
+                self.raw.as_ptr(),
+                id.0,
+                action.as_ptr(),
+                &raw_params,
+                flat.as_mut_ptr(),
+            )
         };
         *out = BodyState::from_flat(&flat);
         check("rsa_world_step_point", code)
@@ -241,12 +272,19 @@ impl World {
 
     /// The engine's own limit: `n_steps` control steps of [`World::step_point`]'s physics looped in
     /// C++ with pseudo-random actions; returns the elapsed seconds.
-    pub fn bench_bare(&mut self, id: BodyId, params: &PointParams, n_steps: u64, seed: u64) -> Result<f64, Error> {
+    pub fn bench_bare(
+        &mut self,
+        id: BodyId,
+        params: &PointParams,
+        n_steps: u64,
+        seed: u64,
+    ) -> Result<f64, Error> {
         let raw_params = params.raw();
         let n = i64::try_from(n_steps).unwrap_or(i64::MAX);
         let mut secs = 0.0f64;
         // SAFETY: live, exclusively borrowed world; `raw_params` and `secs` are valid for the call.
-        let code = unsafe { sys::rsa_world_bench_bare(self.raw.as_ptr(), id.0, &raw_params, n, seed, &mut secs) };
+        let code =
+            unsafe { sys::rsa_world_bench_bare(self.raw.as_ptr(), id.0, &raw_params, n, seed, &mut secs) };
         check("rsa_world_bench_bare", code)?;
         Ok(secs)
     }

@@ -15,9 +15,17 @@ pub struct MazeScene {
     pub agent: BodyId,
 }
 
-/// Builds the static maze and adds the agent sphere (its `pos` is the start).
-pub fn build_scene(layout: &MazeLayout, gravity: Real, agent: &SphereDesc) -> Result<MazeScene, Error> {
+/// Builds the static maze and adds the agent sphere (its `pos` is the start). `max_step_motion`
+/// is the largest distance the agent can move in one physics step (speed bound x dt); contacts are
+/// detected from twice that distance (at least 2 cm) so impacts stop at the surface.
+pub fn build_scene(
+    layout: &MazeLayout,
+    gravity: Real,
+    agent: &SphereDesc,
+    max_step_motion: Real,
+) -> Result<MazeScene, Error> {
     let mut world = World::new([0.0, 0.0, -gravity])?;
+    world.set_contact_threshold((2.0 * max_step_motion).max(0.02))?;
     let t = layout.floor_thickness();
     for slab in floor_slabs(layout.bounds(), layout.pits()) {
         add_box(&mut world, &slab, -t, 0.0)?;

@@ -123,9 +123,10 @@ impl MazeLayout {
         let s = self.cell_size;
         let col = (x / s).floor() + 1.0;
         let row = self.map.rows() as f32 - 2.0 - (y / s).floor();
-        let in_range = col >= 0.0 && row >= 0.0 && col < self.map.cols() as f32 && row < self.map.rows() as f32;
+        let in_range =
+            col >= 0.0 && row >= 0.0 && col < self.map.cols() as f32 && row < self.map.rows() as f32;
         // Both are whole numbers inside the map here, so the casts are exact.
-        in_range.then(|| (row as usize, col as usize))
+        in_range.then_some((row as usize, col as usize))
     }
 
     /// The cell kind at `(x, y)` (`None` off the map).
@@ -186,8 +187,7 @@ mod tests {
     use super::*;
 
     fn imaze_trap() -> MazeLayout {
-        let map = MazeMap::parse(&["1111111", "1t00001", "1110111", "10000t1", "1111111"])
-            .expect("map");
+        let map = MazeMap::parse(&["1111111", "1t00001", "1110111", "10000t1", "1111111"]).expect("map");
         MazeLayout::new(map, 1.0, 0.4, 0.6, 0.3)
     }
 

@@ -60,7 +60,10 @@ impl MazeMap {
                     return Err(Error::Map {
                         row: r,
                         column: c,
-                        detail: format!("the outer ring must be walls (1), found {}", map.get(r, c).to_char()),
+                        detail: format!(
+                            "the outer ring must be walls (1), found {}",
+                            map.get(r, c).to_char()
+                        ),
                     });
                 }
             }
@@ -84,7 +87,12 @@ impl MazeMap {
     /// The cell at `(row, col)`; panics out of range (a caller bug).
     #[track_caller]
     pub fn get(&self, row: usize, col: usize) -> Cell {
-        assert!(row < self.rows && col < self.cols, "cell ({row}, {col}) outside {}x{}", self.rows, self.cols);
+        assert!(
+            row < self.rows && col < self.cols,
+            "cell ({row}, {col}) outside {}x{}",
+            self.rows,
+            self.cols
+        );
         self.cells[row * self.cols + col]
     }
 
@@ -110,7 +118,14 @@ mod tests {
     #[test]
     fn malformed_maps_name_row_and_column() {
         let e = MazeMap::parse(&["11111", "10x01", "11111"]).unwrap_err();
-        assert_eq!(e, Error::Map { row: 1, column: 2, detail: "unknown symbol 'x'; use 1 (wall), 0 (free) or t (trap)".into() });
+        assert_eq!(
+            e,
+            Error::Map {
+                row: 1,
+                column: 2,
+                detail: "unknown symbol 'x'; use 1 (wall), 0 (free) or t (trap)".into()
+            }
+        );
         assert!(e.to_string().starts_with("map row 1, column 2:"), "{e}");
         let e = MazeMap::parse(&["11111", "1001", "11111"]).unwrap_err();
         assert!(matches!(e, Error::Map { row: 1, column: 4, .. }), "{e}");

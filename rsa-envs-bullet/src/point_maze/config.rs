@@ -137,30 +137,48 @@ impl PointMazeConfig {
         }
         let r = self.agent_radius;
         if 2.0 * r >= self.cell_size {
-            return Err(field_err("agent_radius", r, format!("the sphere must fit a cell: 2 x radius < cell_size = {}", self.cell_size)));
+            return Err(field_err(
+                "agent_radius",
+                r,
+                format!("the sphere must fit a cell: 2 x radius < cell_size = {}", self.cell_size),
+            ));
         }
         if self.speed_bound * self.dt >= r {
             return Err(field_err(
                 "speed_bound",
                 self.speed_bound,
-                format!("speed_bound x dt must stay below agent_radius = {r} (dt = {}) or the sphere tunnels through walls", self.dt),
+                format!(
+                    "speed_bound x dt must stay below agent_radius = {r} (dt = {}) or the sphere tunnels through walls",
+                    self.dt
+                ),
             ));
         }
         if self.wall_height <= r {
-            return Err(field_err("wall_height", self.wall_height, format!("must exceed agent_radius = {r} or the agent rolls over walls")));
+            return Err(field_err(
+                "wall_height",
+                self.wall_height,
+                format!("must exceed agent_radius = {r} or the agent rolls over walls"),
+            ));
         }
         if self.pit_size <= 2.0 * r || self.pit_size > self.cell_size {
             return Err(field_err(
                 "pit_size",
                 self.pit_size,
-                format!("must be in (2 x agent_radius, cell_size] = ({}, {}] so the sphere falls in", 2.0 * r, self.cell_size),
+                format!(
+                    "must be in (2 x agent_radius, cell_size] = ({}, {}] so the sphere falls in",
+                    2.0 * r,
+                    self.cell_size
+                ),
             ));
         }
         if self.pit_depth <= 2.0 * r {
             return Err(field_err(
                 "pit_depth",
                 self.pit_depth,
-                format!("must exceed the sphere's diameter 2 x agent_radius = {} so it cannot get out", 2.0 * r),
+                format!(
+                    "must exceed the sphere's diameter 2 x agent_radius = {} so it cannot get out",
+                    2.0 * r
+                ),
             ));
         }
         if self.spawn_margin < r || 2.0 * self.spawn_margin >= self.cell_size {
@@ -177,7 +195,8 @@ impl PointMazeConfig {
             return Err(Error::Field {
                 field: "nominal_start",
                 value: format!("({nx}, {ny})"),
-                allowed: "must lie in a free (0) cell of `map` (origin at the bottom-left interior corner)".into(),
+                allowed: "must lie in a free (0) cell of `map` (origin at the bottom-left interior corner)"
+                    .into(),
             });
         }
         Ok(layout)
@@ -203,8 +222,10 @@ mod tests {
 
     #[test]
     fn toml_sets_any_field_and_rejects_unknown_ones() {
-        let c: PointMazeConfig = toml::from_str("frame_skip = 1\neps = 0.3\nmap = [\"111\", \"101\", \"111\"]\nnominal_start = [0.5, 0.5]")
-            .expect("parse");
+        let c: PointMazeConfig = toml::from_str(
+            "frame_skip = 1\neps = 0.3\nmap = [\"111\", \"101\", \"111\"]\nnominal_start = [0.5, 0.5]",
+        )
+        .expect("parse");
         assert_eq!((c.frame_skip, c.eps, c.cell_size), (1, 0.3, 1.0));
         c.validate().expect("valid");
         let e = toml::from_str::<PointMazeConfig>("frame_skp = 1").unwrap_err();
@@ -224,6 +245,9 @@ mod tests {
         assert!(matches!(bad.validate(), Err(Error::Field { field: "speed_bound", .. })));
         let mut bad = PointMazeConfig::default();
         bad.map[2] = "11101x1".into();
-        assert_eq!(bad.validate().unwrap_err().to_string(), "map row 2, column 5: unknown symbol 'x'; use 1 (wall), 0 (free) or t (trap)");
+        assert_eq!(
+            bad.validate().unwrap_err().to_string(),
+            "map row 2, column 5: unknown symbol 'x'; use 1 (wall), 0 (free) or t (trap)"
+        );
     }
 }

@@ -2,7 +2,7 @@
 
 use super::factory::Shared;
 use crate::maze::{MazeScene, build_scene};
-use crate::{BodyId, BodyState, Error, PointParams, Real, SphereDesc, World};
+use crate::{BodyId, BodyState, Error, PointParams, Real, SphereDesc, World, real_to_f32};
 use rand::RngExt;
 use rsa_core::{Env, EnvError, EnvSpec, Rng};
 use std::sync::Arc;
@@ -52,7 +52,10 @@ impl PointMaze {
             no_rotation: true,
         };
         let to_env = |e: Error| e.into_env_error(&shared.spec.name);
-        let MazeScene { mut world, agent } = build_scene(&shared.layout, Real::from(cfg.gravity), &desc).map_err(to_env)?;
+        // Horizontal components are clipped to the bound each; the fall into a pit is slower.
+        let max_motion = Real::from(cfg.speed_bound * std::f32::consts::SQRT_2 * cfg.dt);
+        let MazeScene { mut world, agent } =
+            build_scene(&shared.layout, Real::from(cfg.gravity), &desc, max_motion).map_err(to_env)?;
         let body = BodyState { pos, vel: [Real::from(s[2]), Real::from(s[3]), 0.0] };
         world.set_body_state(agent, &body).map_err(to_env)?;
         Ok((world, agent, body))
@@ -60,7 +63,7 @@ impl PointMaze {
 
     /// Height of the sphere's centre above the floor plane (z = 0), in metres.
     pub fn height(&self) -> f32 {
-        self.body.pos[2] as f32
+        real_to_f32(self.body.pos[2])
     }
 
     /// The full Bullet state of the agent (position with height, velocity).
@@ -71,8 +74,8 @@ impl PointMaze {
     /// Checks the state after a step; a blow-up is remembered until the next reset.
     fn check_blow_up(&mut self) -> Result<(), EnvError> {
         let l = &self.shared.layout;
-        let [x, y, z] = self.body.pos.map(|v| v as f32);
-        let [vx, vy, vz] = self.body.vel.map(|v| v as f32);
+        let [x, y, z] = self.body.pos_f32();
+        let [vx, vy, vz] = self.body.vel_f32();
         let area = l.bounds().inflate(l.cell_size());
         let z_low = -l.floor_thickness() - 1.0;
         let z_high = l.wall_height() + 10.0;
@@ -125,10 +128,10 @@ impl Env for PointMaze {
 
     fn observe_into(&self, state: &mut [f32], achieved_goal: &mut [f32]) {
         assert!(state.len() == 4 && achieved_goal.len() == 2, "point maze: state 4, goal 2");
-        state[0] = self.body.pos[0] as f32;
-        state[1] = self.body.pos[1] as f32;
-        state[2] = self.body.vel[0] as f32;
-        state[3] = self.body.vel[1] as f32;
+        state[0] = real_to_f32(self.body.pos[0]);
+        state[1] = real_to_f32(self.body.pos[1]);
+        state[2] = real_to_f32(self.body.vel[0]);
+        state[3] = real_to_f32(self.body.vel[1]);
         achieved_goal[0] = state[0];
         achieved_goal[1] = state[1];
     }
@@ -163,7 +166,7 @@ impl Env for PointMaze {
     /// Inside a pit: the centre is below the floor plane over a pit opening (the rim then stands
     /// above the centre and horizontal forces cannot lift the sphere out).
     fn is_irreversible(&self) -> bool {
-        let [x, y, z] = self.body.pos.map(|v| v as f32);
+        let [x, y, z] = self.body.pos_f32();
         z < 0.0 && self.shared.layout.over_pit(x, y)
     }
 
@@ -172,15 +175,21 @@ impl Env for PointMaze {
     /// non-finite values and positions outside the interior or inside a wall.
     fn set_state(&mut self, state: &[f32]) -> Result<(), EnvError> {
         if state.len() != 4 {
-            return Err(EnvError::InvalidState { detail: format!("expected [x, y, vx, vy] (4 values), got {}", state.len()) });
+            return Err(EnvError::InvalidState {
+                detail: format!("expected [x, y, vx, vy] (4 values), got {}", state.len()),
+            });
         }
         if let Some(i) = state.iter().position(|v| !v.is_finite()) {
-            return Err(EnvError::InvalidState { detail: format!("state[{i}] = {} is not finite", state[i]) });
+            return Err(EnvError::InvalidState {
+                detail: format!("state[{i}] = {} is not finite", state[i]),
+            });
         }
         let l = &self.shared.layout;
         let (x, y) = (state[0], state[1]);
         if !l.interior().contains(x, y) || l.cell_at(x, y) == Some(crate::maze::Cell::Wall) {
-            return Err(EnvError::InvalidState { detail: format!("position ({x}, {y}) is inside a wall or outside the maze") });
+            return Err(EnvError::InvalidState {
+                detail: format!("position ({x}, {y}) is inside a wall or outside the maze"),
+            });
         }
         let b = self.shared.cfg.speed_bound;
         let s = [x, y, state[2].clamp(-b, b), state[3].clamp(-b, b)];
