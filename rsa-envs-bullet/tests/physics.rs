@@ -269,8 +269,8 @@ fn same_seed_and_actions_give_bit_identical_trajectories_regardless_of_history()
                 env.manual_reset(&mut rng).expect("reset");
             }
             let o = env.observe();
-            bits.extend(o.state.iter().map(|v| f64::from(*v).to_bits()));
-            bits.extend(env.body_state().pos.iter().map(|v| f64::from(*v).to_bits()));
+            bits.extend(o.state.iter().map(|v| v.to_bits()));
+            bits.extend(env.body_state().pos_f32().iter().map(|v| v.to_bits()));
         }
         bits
     };

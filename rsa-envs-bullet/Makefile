@@ -1,0 +1,18 @@
+# rsa-envs-bullet helpers; run from this directory (the workspace target dir is ../target).
+# `make valgrind` builds the short smoke binary and runs it under valgrind (about 3 s).
+
+.PHONY: test valgrind bench
+
+test: valgrind
+	cargo test --release -p rsa-envs-bullet
+
+valgrind:
+	cargo build --release -p rsa-envs-bullet --example valgrind_smoke
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+		../target/release/examples/valgrind_smoke
+
+bench:
+	cargo run --release -p rsa-envs-bullet --example bench_env -- point-imaze 200000 1
+	cargo run --release -p rsa-envs-bullet --example bench_env -- point-imaze-trap 200000 1
+	cargo run --release -p rsa-envs-bullet --example bench_env -- point-imaze 100000 5
+	cargo run --release -p rsa-envs-bullet --example bench_env -- point-imaze-trap 100000 5
