@@ -13,7 +13,10 @@ fn main() {
         if task.ends_with("trap") { PointMazeConfig::trap_default() } else { PointMazeConfig::default() };
     let opts = BenchOptions { steps, frame_skip, ..BenchOptions::default() };
     match bench_env(task, &cfg, &opts) {
-        Ok(r) => println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default()),
+        Ok(r) if std::env::var_os("JSON").is_some() => {
+            println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default())
+        }
+        Ok(r) => println!("{r}"),
         Err(e) => {
             eprintln!("bench failed: {e}");
             std::process::exit(1);

@@ -103,7 +103,50 @@ pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Resu
     })
 }
 
+/// Gymnasium-Robotics PointMaze_UMaze-v3 env steps/s on this machine kind (../shared/PEERS.md).
+pub const GR_POINT_MAZE_STEPS_PER_SEC: f64 = 40_698.0;
+
+impl std::fmt::Display for EnvBenchReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "{}: {} steps, dt {} x frame_skip {}, Bullet {}, {} manual resets",
+            self.task, self.steps, self.dt, self.frame_skip, self.precision, self.manual_resets
+        )?;
+        writeln!(
+            f,
+            "  env   {:>12.0} steps/s  {:>7.2} us/step  ({:.1}x GR PointMaze's {:.0} steps/s)",
+            self.env_steps_per_sec,
+            self.env_us_per_step,
+            self.env_steps_per_sec / GR_POINT_MAZE_STEPS_PER_SEC,
+            GR_POINT_MAZE_STEPS_PER_SEC
+        )?;
+        write!(
+            f,
+            "  bare  {:>12.0} steps/s  {:>7.2} us/step  (env overhead {:+.1}%)",
+            self.bare_steps_per_sec, self.bare_us_per_step, self.overhead_pct
+        )
+    }
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bench_reports_consistent_rates_and_applies_the_frame_skip() {
+        let opts = BenchOptions { steps: 2000, frame_skip: Some(1), repeats: 1, seed: 3 };
+        let r = bench_env("point-imaze-trap", &PointMazeConfig::trap_default(), &opts).expect("bench");
+        assert_eq!((r.steps, r.frame_skip, r.task.as_str()), (2000, 1, "point-imaze-trap"));
+        assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0);
+        assert!((r.env_us_per_step * r.env_steps_per_sec - 1e6).abs() < 1.0);
+        assert!((r.overhead_pct - 100.0 * (r.env_us_per_step / r.bare_us_per_step - 1.0)).abs() < 1e-6);
+        let text = r.to_string();
+        assert!(text.contains("point-imaze-trap") && text.contains("bare"), "{text}");
+    }
 }

@@ -14,7 +14,10 @@ mod maze;
 mod point_maze;
 
 pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
-pub use point_maze::{PointMaze, PointMazeConfig, PointMazeFactory};
+pub use point_maze::{
+    POINT_IMAZE, POINT_IMAZE_TRAP, PointMaze, PointMazeConfig, PointMazeFactory, point_maze_defaults,
+    point_maze_tasks,
+};
 mod bench;
 
-pub use bench::{BenchOptions, EnvBenchReport, bench_env};
+pub use bench::{BenchOptions, EnvBenchReport, GR_POINT_MAZE_STEPS_PER_SEC, bench_env};

@@ -1,0 +1,337 @@
+//! Top-down pictures of a maze task: the maze (floor, walls, pits) first, then overlay layers in order.
+//!
+//! The same [`MazeCanvas`] and [`draw_maze`] carry later layers (curriculum heatmaps): draw the
+//! maze, then any number of [`Layer`]s on the same drawing area.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rsa_envs_bullet::{MazeLayout, Rect as WorldRect};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Pixels per metre of [`render_maze_png`] (a 7 x 5 m maze becomes 700 x 500 pixels).
+pub const DEFAULT_PIXELS_PER_METRE: f32 = 100.0;
+
+/// Colour of the free floor.
+const FLOOR: RGBColor = RGBColor(246, 244, 238);
+/// Colour of trap cells around their pit.
+const TRAP_FLOOR: RGBColor = RGBColor(240, 214, 196);
+/// Colour of pit openings.
+const PIT: RGBColor = RGBColor(70, 22, 22);
+/// Colour of wall blocks.
+const WALL: RGBColor = RGBColor(62, 64, 74);
+/// Colour of the cell grid lines.
+const GRID: RGBColor = RGBColor(214, 212, 206);
+
+/// An 8-bit RGB colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Rgb(pub u8, pub u8, pub u8);
+
+impl Rgb {
+    /// Blue, for trajectories.
+    pub const BLUE: Rgb = Rgb(31, 119, 180);
+    /// Orange, for goals.
+    pub const ORANGE: Rgb = Rgb(255, 127, 14);
+    /// Green, for start states.
+    pub const GREEN: Rgb = Rgb(44, 160, 44);
+
+    fn color(self) -> RGBColor {
+        RGBColor(self.0, self.1, self.2)
+    }
+}
+
+/// One thing drawn over the maze, in world coordinates (metres, origin at the bottom-left interior corner).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Layer {
+    /// A polyline through the points, e.g. an agent trajectory.
+    Trajectory {
+        /// The `(x, y)` points in order.
+        points: Vec<[f32; 2]>,
+        /// Line colour.
+        color: Rgb,
+        /// Line width in pixels.
+        width: u32,
+    },
+    /// Filled discs at the points, e.g. goals or visited states.
+    Points {
+        /// The `(x, y)` centres.
+        points: Vec<[f32; 2]>,
+        /// Fill colour.
+        color: Rgb,
+        /// Disc radius in metres (0.1 = the point agent's size).
+        radius: f32,
+    },
+}
+
+/// The layers drawn over the maze, first to last.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Overlay {
+    /// Layers in drawing order.
+    pub layers: Vec<Layer>,
+}
+
+impl Overlay {
+    /// No layers: just the maze.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a trajectory (2-pixel line).
+    #[must_use]
+    pub fn with_trajectory(mut self, points: Vec<[f32; 2]>, color: Rgb) -> Self {
+        self.layers.push(Layer::Trajectory { points, color, width: 2 });
+        self
+    }
+
+    /// Checks every layer (finite coordinates, usable radii) before anything is drawn, so a bad
+    /// overlay never leaves a half-drawn file behind.
+    pub fn validate(&self) -> Result<(), RenderError> {
+        for (i, layer) in self.layers.iter().enumerate() {
+            let (points, radius) = match layer {
+                Layer::Trajectory { points, .. } => (points, 0.0),
+                Layer::Points { points, radius, .. } => (points, *radius),
+            };
+            if !(radius.is_finite() && radius >= 0.0) {
+                return Err(RenderError::Invalid(format!(
+                    "layer {i}: radius {radius} must be a finite number >= 0"
+                )));
+            }
+            if let Some(p) = points.iter().find(|p| !(p[0].is_finite() && p[1].is_finite())) {
+                return Err(RenderError::Invalid(format!("layer {i}: point {p:?} is not finite")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds discs of `radius` metres.
+    #[must_use]
+    pub fn with_points(mut self, points: Vec<[f32; 2]>, color: Rgb, radius: f32) -> Self {
+        self.layers.push(Layer::Points { points, color, radius });
+        self
+    }
+}
+
+/// Drawing failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The backend could not draw or write the file.
+    #[error("{path}: cannot draw or write the picture: {detail}")]
+    Draw {
+        /// Output file.
+        path: String,
+        /// What the drawing backend said.
+        detail: String,
+    },
+    /// A scale or layer value is unusable.
+    #[error("render: {0}")]
+    Invalid(String),
+}
+
+/// Maps world coordinates of a maze onto pixels (y up in the world, down in the picture).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MazeCanvas {
+    bounds: WorldRect,
+    pixels_per_metre: f32,
+}
+
+impl MazeCanvas {
+    /// A canvas covering the whole map of `layout` (wall ring included).
+    pub fn new(layout: &MazeLayout, pixels_per_metre: f32) -> Result<Self, RenderError> {
+        let b = layout.bounds();
+        let max_side = b.width().max(b.height()) * pixels_per_metre;
+        if !(pixels_per_metre.is_finite() && pixels_per_metre > 0.0 && max_side <= 16384.0) {
+            return Err(RenderError::Invalid(format!(
+                "pixels_per_metre = {pixels_per_metre} must be > 0 and keep the picture within 16384 pixels"
+            )));
+        }
+        Ok(Self { bounds: b, pixels_per_metre })
+    }
+
+    /// Picture size `(width, height)` in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        let s = |m: f32| (m * self.pixels_per_metre).round().max(1.0) as u32;
+        (s(self.bounds.width()), s(self.bounds.height()))
+    }
+
+    /// The pixel of world point `(x, y)`.
+    pub fn to_pixel(&self, x: f32, y: f32) -> (i32, i32) {
+        let px = (x - self.bounds.x0) * self.pixels_per_metre;
+        let py = (self.bounds.y1 - y) * self.pixels_per_metre;
+        (px.round() as i32, py.round() as i32)
+    }
+
+    fn rect(&self, r: &WorldRect) -> [(i32, i32); 2] {
+        [self.to_pixel(r.x0, r.y1), self.to_pixel(r.x1, r.y0)]
+    }
+}
+
+fn draw_err<E: std::fmt::Debug>(path: &str) -> impl Fn(E) -> RenderError + '_ {
+    move |e| RenderError::Draw { path: path.to_string(), detail: format!("{e:?}") }
+}
+
+/// Draws the maze: floor, trap cells with their pits, the cell grid, then the walls.
+pub fn draw_maze<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    canvas: &MazeCanvas,
+    layout: &MazeLayout,
+    path: &str,
+) -> Result<(), RenderError> {
+    let err = draw_err(path);
+    area.fill(&FLOOR).map_err(&err)?;
+    for &(r, c) in layout.trap_cells() {
+        area.draw(&Rectangle::new(canvas.rect(&layout.cell_rect(r, c)), TRAP_FLOOR.filled()))
+            .map_err(&err)?;
+    }
+    for pit in layout.pits() {
+        area.draw(&Rectangle::new(canvas.rect(pit), PIT.filled())).map_err(&err)?;
+    }
+    let (rows, cols) = (layout.map().rows(), layout.map().cols());
+    for r in 0..rows {
+        for c in 0..cols {
+            area.draw(&Rectangle::new(canvas.rect(&layout.cell_rect(r, c)), GRID.stroke_width(1)))
+                .map_err(&err)?;
+        }
+    }
+    for wall in layout.walls() {
+        area.draw(&Rectangle::new(canvas.rect(wall), WALL.filled())).map_err(&err)?;
+    }
+    Ok(())
+}
+
+/// Draws one overlay layer.
+pub fn draw_layer<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    canvas: &MazeCanvas,
+    layer: &Layer,
+    path: &str,
+) -> Result<(), RenderError> {
+    let err = draw_err(path);
+    match layer {
+        Layer::Trajectory { points, color, width } => {
+            let pixels: Vec<_> = points.iter().map(|p| canvas.to_pixel(p[0], p[1])).collect();
+            area.draw(&PathElement::new(pixels, color.color().stroke_width(*width))).map_err(&err)?;
+        }
+        Layer::Points { points, color, radius } => {
+            if !(radius.is_finite() && *radius >= 0.0) {
+                return Err(RenderError::Invalid(format!(
+                    "point radius {radius} must be a finite number >= 0"
+                )));
+            }
+            let px = ((radius * canvas.pixels_per_metre).round() as i32).max(1);
+            for p in points {
+                area.draw(&Circle::new(canvas.to_pixel(p[0], p[1]), px, color.color().filled()))
+                    .map_err(&err)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Draws the maze and then every layer of `overlay`, in order.
+pub fn draw_all<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    canvas: &MazeCanvas,
+    layout: &MazeLayout,
+    overlay: &Overlay,
+    path: &str,
+) -> Result<(), RenderError> {
+    draw_maze(area, canvas, layout, path)?;
+    for layer in &overlay.layers {
+        draw_layer(area, canvas, layer, path)?;
+    }
+    Ok(())
+}
+
+/// Draws into memory: returns row-major RGB bytes (3 per pixel) and the size `(width, height)`.
+pub fn render_maze_rgb(
+    layout: &MazeLayout,
+    overlay: &Overlay,
+    pixels_per_metre: f32,
+) -> Result<(Vec<u8>, (u32, u32)), RenderError> {
+    overlay.validate()?;
+    let canvas = MazeCanvas::new(layout, pixels_per_metre)?;
+    let (w, h) = canvas.size();
+    let mut buf = vec![0u8; 3 * w as usize * h as usize];
+    {
+        let area = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        draw_all(&area, &canvas, layout, overlay, "<memory>")?;
+        area.present().map_err(draw_err("<memory>"))?;
+    }
+    Ok((buf, (w, h)))
+}
+
+/// Writes a top-down PNG of the maze with the overlay's layers at [`DEFAULT_PIXELS_PER_METRE`].
+pub fn render_maze_png(layout: &MazeLayout, overlay: &Overlay, path: &Path) -> Result<(), RenderError> {
+    overlay.validate()?;
+    let canvas = MazeCanvas::new(layout, DEFAULT_PIXELS_PER_METRE)?;
+    let name = path.display().to_string();
+    let area = BitMapBackend::new(path, canvas.size()).into_drawing_area();
+    draw_all(&area, &canvas, layout, overlay, &name)?;
+    area.present().map_err(draw_err(&name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rsa_envs_bullet::{PointMazeConfig, PointMazeFactory};
+
+    #[test]
+    fn canvas_puts_the_origin_one_cell_in_from_the_bottom_left() {
+        let f = PointMazeFactory::new("point-imaze", PointMazeConfig::default()).expect("factory");
+        let c = MazeCanvas::new(f.layout(), 100.0).expect("canvas");
+        assert_eq!(c.size(), (700, 500));
+        assert_eq!(c.to_pixel(0.0, 0.0), (100, 400));
+        assert_eq!(c.to_pixel(5.0, 3.0), (600, 100));
+        assert!(MazeCanvas::new(f.layout(), 0.0).is_err());
+    }
+
+    #[test]
+    fn walls_pits_floor_and_layers_have_their_colours() {
+        let f = PointMazeFactory::new("point-imaze-trap", PointMazeConfig::trap_default()).expect("factory");
+        let overlay = Overlay::new().with_points(vec![[2.8, 1.8]], Rgb::ORANGE, 0.1);
+        let (buf, (w, h)) = render_maze_rgb(f.layout(), &overlay, 50.0).expect("render");
+        assert_eq!((w, h), (350, 250));
+        let canvas = MazeCanvas::new(f.layout(), 50.0).expect("canvas");
+        let at = |x: f32, y: f32| {
+            let (px, py) = canvas.to_pixel(x, y);
+            let i = 3 * (py as usize * w as usize + px as usize);
+            RGBColor(buf[i], buf[i + 1], buf[i + 2])
+        };
+        assert_eq!(at(1.4, 1.4), WALL, "the I's left block");
+        assert_eq!(at(-0.5, 1.5), WALL, "outer ring");
+        assert_eq!(at(4.5, 0.5), PIT, "bottom-right pit");
+        assert_eq!(at(0.5, 2.5), PIT, "top-left pit");
+        assert_eq!(at(4.1, 0.1), TRAP_FLOOR, "trap cell rim");
+        assert_eq!(at(1.3, 0.6), FLOOR, "free floor");
+        assert_eq!(at(2.8, 1.8), Rgb::ORANGE.color(), "point layer on top");
+    }
+
+    #[test]
+    fn renders_a_png_with_walls_pits_and_layers() {
+        let f = PointMazeFactory::new("point-imaze-trap", PointMazeConfig::trap_default()).expect("factory");
+        let dir = std::env::temp_dir().join(format!("rsa-render-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("tmp dir");
+        let out = dir.join("maze.png");
+        let overlay = Overlay::new()
+            .with_trajectory(vec![[4.8, 2.8], [2.5, 2.5], [2.5, 0.5], [0.8, 0.8]], Rgb::BLUE)
+            .with_points(vec![[0.8, 0.8], [2.8, 1.8]], Rgb::ORANGE, 0.1);
+        render_maze_png(f.layout(), &overlay, &out).expect("render");
+        let bytes = std::fs::read(&out).expect("written");
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "a PNG file");
+        // IHDR: width and height big-endian at bytes 16..24.
+        let w = u32::from_be_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+        let h = u32::from_be_bytes([bytes[20], bytes[21], bytes[22], bytes[23]]);
+        assert_eq!((w, h), (700, 500));
+        let bad = Overlay::new().with_points(vec![[0.0, 0.0]], Rgb::GREEN, f32::NAN);
+        assert!(matches!(render_maze_png(f.layout(), &bad, &out), Err(RenderError::Invalid(_))));
+        let bad = Overlay::new().with_trajectory(vec![[0.0, f32::INFINITY]], Rgb::BLUE);
+        assert!(matches!(render_maze_png(f.layout(), &bad, &out), Err(RenderError::Invalid(_))));
+        assert_eq!(
+            std::fs::read(&out).expect("still there"),
+            bytes,
+            "a rejected overlay leaves the file alone"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
