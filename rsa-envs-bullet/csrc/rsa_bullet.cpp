@@ -8,24 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <new>
 #include <vector>
 
 namespace {
-
-void profile_enter_noop(const char *) {}
-void profile_leave_noop() {}
-
-// Bullet's built-in profiler (CProfileManager) runs on every internal step and costs a
-// timer query per zone; we never read it, so it is switched off once per process.
-void disable_bullet_profiler() {
-    static std::once_flag once;
-    std::call_once(once, [] {
-        btSetCustomEnterProfileZoneFunc(profile_enter_noop);
-        btSetCustomLeaveProfileZoneFunc(profile_leave_noop);
-    });
-}
 
 // Bullet's default pools hold 4096 manifolds and 4096 collision algorithms (about 4 MB to
 // allocate and zero per world); a maze scene needs a handful, and a pool overflow falls back to
@@ -121,7 +107,6 @@ extern "C" {
 
 rsa_world *rsa_world_new(rsa_real gx, rsa_real gy, rsa_real gz) {
     try {
-        disable_bullet_profiler();
         auto *w = new rsa_world();
         w->world.setGravity(btVector3(gx, gy, gz));
         return w;

@@ -136,9 +136,9 @@ pub struct World {
 
 // SAFETY: a `World` exclusively owns its C++ objects: every `rsa_world` has its own collision
 // configuration, dispatcher, broadphase, solver, shapes and bodies, and no pointer to them escapes
-// this type, so moving it to another thread moves all of it. Bullet's process-wide state that the
-// shim touches is (a) the profiler hook, written once under `std::call_once`, and (b) the global
-// contact callbacks, which are only read (never set by us). `World` is not `Sync`: all mutation goes
+// this type, so moving it to another thread moves all of it. The only process-wide Bullet state on
+// the shim's paths is the global contact callbacks and profiler hooks, which are only read (the
+// shim never sets them). `World` is not `Sync`: all mutation goes
 // through `&mut self`, and `&self` methods only read body state.
 unsafe impl Send for World {}
 
