@@ -280,9 +280,11 @@ int32_t rsa_world_step_point(rsa_world *world, int32_t id, const rsa_real *actio
 }
 
 int32_t rsa_world_bench_bare(rsa_world *world, int32_t id, const rsa_point_params *params, int64_t n_steps,
-                             uint64_t seed, double *out_seconds) {
+                             uint64_t seed, const rsa_real *reset_pos, rsa_real reset_below_z,
+                             double *out_seconds) {
     return guarded([&]() -> int32_t {
-        if (!world || !params || !out_seconds || n_steps < 0) return RSA_ERR_BAD_ARG;
+        if (!world || !params || !out_seconds || !reset_pos || n_steps < 0) return RSA_ERR_BAD_ARG;
+        const rsa_real zero[3] = {0, 0, 0};
         btRigidBody *b = world->body(id);
         if (!b) return RSA_ERR_BAD_BODY;
         const rsa_real c = params->damping * b->getMass();
@@ -306,6 +308,10 @@ int32_t rsa_world_bench_bare(rsa_world *world, int32_t id, const rsa_point_param
                 v.setX(btClamped(v.x(), -bound, bound));
                 v.setY(btClamped(v.y(), -bound, bound));
                 b->setLinearVelocity(v);
+            }
+            if (b->getWorldTransform().getOrigin().z() < reset_below_z) {
+                const int32_t status = rsa_body_set_state(world, id, reset_pos, zero);
+                if (status != RSA_OK) return status;
             }
         }
         const auto t1 = std::chrono::steady_clock::now();

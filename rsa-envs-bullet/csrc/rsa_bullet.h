@@ -123,10 +123,13 @@ int32_t rsa_world_step_point(rsa_world *world, int32_t id, const rsa_real *actio
  * The engine's own limit: runs `n_steps` control steps of the point agent entirely in C++ with
  * pseudo-random actions in [-1, 1]^2 (xorshift seeded by `seed`): the same substep physics as
  * rsa_world_step_point (force, world step, clip) without the FFI call, action checks or state copy.
- * Writes the elapsed wall time in seconds to `out_seconds`.
+ * Whenever the agent's height drops below `reset_below_z` (it fell into a pit) it is put back at
+ * `reset_pos[3]` at rest, so the scene keeps the random walk's contacts instead of resting in a
+ * pit. Writes the elapsed wall time in seconds to `out_seconds`.
  */
 int32_t rsa_world_bench_bare(rsa_world *world, int32_t id, const rsa_point_params *params, int64_t n_steps,
-                             uint64_t seed, double *out_seconds);
+                             uint64_t seed, const rsa_real *reset_pos, rsa_real reset_below_z,
+                             double *out_seconds);
 
 #ifdef __cplusplus
 }

@@ -13,7 +13,7 @@ pub struct BenchOptions {
     pub steps: u64,
     /// Overrides the task's frame skip (physics steps per env step) when set.
     pub frame_skip: Option<u32>,
-    /// Timed runs of each loop; the report gives the median (default: 3).
+    /// Timed runs of each loop, env and bare alternating; the report gives the medians (default: 5).
     pub repeats: usize,
     /// Seed of the random actions and resets (default: 0).
     pub seed: u64,
@@ -21,7 +21,7 @@ pub struct BenchOptions {
 
 impl Default for BenchOptions {
     fn default() -> Self {
-        Self { steps: 200_000, frame_skip: None, repeats: 3, seed: 0 }
+        Self { steps: 200_000, frame_skip: None, repeats: 5, seed: 0 }
     }
 }
 

@@ -271,20 +271,34 @@ impl World {
     }
 
     /// The engine's own limit: `n_steps` control steps of [`World::step_point`]'s physics looped in
-    /// C++ with pseudo-random actions; returns the elapsed seconds.
+    /// C++ with pseudo-random actions, the body put back at `reset_pos` (at rest) whenever its
+    /// height drops below `reset_below_z`; returns the elapsed seconds.
     pub fn bench_bare(
         &mut self,
         id: BodyId,
         params: &PointParams,
         n_steps: u64,
         seed: u64,
+        reset_pos: [Real; 3],
+        reset_below_z: Real,
     ) -> Result<f64, Error> {
         let raw_params = params.raw();
         let n = i64::try_from(n_steps).unwrap_or(i64::MAX);
         let mut secs = 0.0f64;
-        // SAFETY: live, exclusively borrowed world; `raw_params` and `secs` are valid for the call.
-        let code =
-            unsafe { sys::rsa_world_bench_bare(self.raw.as_ptr(), id.0, &raw_params, n, seed, &mut secs) };
+        // SAFETY: live, exclusively borrowed world; `raw_params`, the 3 reals of `reset_pos` and
+        // `secs` are valid for the call.
+        let code = unsafe {
+            sys::rsa_world_bench_bare(
+                self.raw.as_ptr(),
+                id.0,
+                &raw_params,
+                n,
+                seed,
+                reset_pos.as_ptr(),
+                reset_below_z,
+                &mut secs,
+            )
+        };
         check("rsa_world_bench_bare", code)?;
         Ok(secs)
     }

@@ -99,10 +99,13 @@ impl PointMaze {
     }
 
     /// The engine's own limit on this scene: `n_steps` control steps looped in C++ with
-    /// pseudo-random actions (see [`World::bench_bare`]); returns the elapsed seconds.
+    /// pseudo-random actions, the agent put back at the nominal start when it falls into a pit
+    /// (see [`World::bench_bare`]); returns the elapsed seconds.
     pub fn bench_bare(&mut self, n_steps: u64, seed: u64) -> Result<f64, EnvError> {
+        let cfg = &self.shared.cfg;
+        let start = [cfg.nominal_start[0], cfg.nominal_start[1], cfg.agent_radius].map(Real::from);
         let to_env = |e: Error| e.into_env_error(&self.shared.spec.name);
-        self.world.bench_bare(self.agent, &self.params, n_steps, seed).map_err(to_env)
+        self.world.bench_bare(self.agent, &self.params, n_steps, seed, start, 0.0).map_err(to_env)
     }
 
     /// Corrupts the agent's velocity (tests of blow-up handling only).
