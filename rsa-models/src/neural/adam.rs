@@ -1,0 +1,80 @@
+//! Adam (Kingma & Ba) on parameter tensors, with bias correction as in PyTorch.
+
+use serde::{Deserialize, Serialize};
+
+use super::backend::{self, T3};
+use rsa_core::ModelError;
+
+/// Adam's moments for one parameter list, kept in host memory: one fused pass per parameter
+/// updates `m`, `v` and the parameter (a dozen separate tensor ops otherwise).
+#[derive(Clone)]
+pub(crate) struct Adam {
+    lr: f32,
+    beta1: f32,
+    beta2: f32,
+    eps: f32,
+    t: u64,
+    m: Vec<Vec<f32>>,
+    v: Vec<Vec<f32>>,
+}
+
+/// Serialisable Adam state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct AdamState {
+    t: u64,
+    m: Vec<Vec<f32>>,
+    v: Vec<Vec<f32>>,
+}
+
+impl Adam {
+    /// Zero moments shaped like `params`, betas (0.9, 0.999), eps 1e-8.
+    pub(crate) fn new(lr: f32, params: &[T3]) -> Self {
+        let zeros: Vec<Vec<f32>> = params.iter().map(|p| vec![0.0; p.dims().iter().product()]).collect();
+        Self { lr, beta1: 0.9, beta2: 0.999, eps: 1e-8, t: 0, m: zeros.clone(), v: zeros }
+    }
+
+    /// One step `params -= lr * m_hat / (sqrt(v_hat) + eps)` (PyTorch's bias correction).
+    #[track_caller]
+    pub(crate) fn step(&mut self, params: &mut [T3], grads: Vec<T3>) {
+        assert_eq!(params.len(), grads.len(), "adam: one gradient per parameter");
+        self.t += 1;
+        let t = self.t as i32;
+        let bc1 = 1.0 - self.beta1.powi(t);
+        let bc2 = 1.0 - self.beta2.powi(t);
+        let step = self.lr * bc2.sqrt() / bc1;
+        let eps_hat = self.eps * bc2.sqrt();
+        let (b1, b2) = (self.beta1, self.beta2);
+        for (i, g) in grads.into_iter().enumerate() {
+            let shape = params[i].dims();
+            let g = g.into_data();
+            let Ok(g) = g.as_slice::<f32>() else { continue };
+            let mut p = backend::to_vec(&params[i]);
+            let (m, v) = (&mut self.m[i], &mut self.v[i]);
+            for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+                *m = b1 * *m + (1.0 - b1) * g;
+                *v = b2 * *v + (1.0 - b2) * g * g;
+                *p -= step * *m / (v.sqrt() + eps_hat);
+            }
+            params[i] = backend::tensor_from_vec(p, shape);
+        }
+    }
+
+    /// The moments as plain vectors.
+    pub(crate) fn state(&self) -> AdamState {
+        AdamState { t: self.t, m: self.m.clone(), v: self.v.clone() }
+    }
+
+    /// Restores [`Adam::state`].
+    pub(crate) fn load(&mut self, s: &AdamState) -> Result<(), ModelError> {
+        let same = |a: &[Vec<f32>], b: &[Vec<f32>]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.len() == y.len())
+        };
+        if !same(&self.m, &s.m) || !same(&self.v, &s.v) {
+            return Err(ModelError::Checkpoint("adam: moment shapes differ from the model".into()));
+        }
+        self.m.clone_from(&s.m);
+        self.v.clone_from(&s.v);
+        self.t = s.t;
+        Ok(())
+    }
+}
