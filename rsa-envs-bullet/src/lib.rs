@@ -15,8 +15,8 @@ mod point_maze;
 
 pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
 pub use point_maze::{
-    POINT_IMAZE, POINT_IMAZE_TRAP, PointMaze, PointMazeConfig, PointMazeFactory, point_maze_defaults,
-    point_maze_tasks,
+    POINT_IMAZE, POINT_IMAZE_TRAP, PointMaze, PointMazeConfig, PointMazeFactory, PointMazeTrapConfig,
+    point_maze_defaults, point_maze_tasks,
 };
 mod bench;
 
