@@ -51,6 +51,8 @@ pub struct EnvBenchReport {
     pub overhead_pct: f64,
     /// Manual resets done during the timed env runs (all runs together).
     pub manual_resets: u64,
+    /// Microseconds per `manual_reset` (a world rebuild), timed over 1000 resets.
+    pub reset_us: f64,
 }
 
 /// Measures task `name` built from `cfg`: `opts.repeats` timed runs of `opts.steps` random-action
@@ -85,6 +87,13 @@ pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Resu
         let mut maze = factory.make_maze()?;
         bare_secs.push(maze.bench_bare(opts.steps, opts.seed.wrapping_add(rep as u64))?);
     }
+    let mut env = factory.make(opts.seed)?;
+    let mut rng = rsa_core::stream(opts.seed, "bench-reset");
+    let t0 = Instant::now();
+    for _ in 0..RESETS_TIMED {
+        env.manual_reset(&mut rng)?;
+    }
+    let reset_us = 1e6 * t0.elapsed().as_secs_f64() / RESETS_TIMED as f64;
     let env_s = median(&mut env_secs);
     let bare_s = median(&mut bare_secs);
     let n = opts.steps.max(1) as f64;
@@ -100,8 +109,12 @@ pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Resu
         bare_us_per_step: 1e6 * bare_s / n,
         overhead_pct: 100.0 * (env_s / bare_s - 1.0),
         manual_resets,
+        reset_us,
     })
 }
+
+/// Manual resets timed for [`EnvBenchReport::reset_us`].
+const RESETS_TIMED: u32 = 1000;
 
 /// Gymnasium-Robotics PointMaze_UMaze-v3 env steps/s on this machine kind (../shared/PEERS.md).
 pub const GR_POINT_MAZE_STEPS_PER_SEC: f64 = 40_698.0;
@@ -110,8 +123,14 @@ impl std::fmt::Display for EnvBenchReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "{}: {} steps, dt {} x frame_skip {}, Bullet {}, {} manual resets",
-            self.task, self.steps, self.dt, self.frame_skip, self.precision, self.manual_resets
+            "{}: {} steps, dt {} x frame_skip {}, Bullet {}, {} manual resets ({:.1} us each)",
+            self.task,
+            self.steps,
+            self.dt,
+            self.frame_skip,
+            self.precision,
+            self.manual_resets,
+            self.reset_us
         )?;
         writeln!(
             f,
@@ -143,7 +162,7 @@ mod tests {
         let opts = BenchOptions { steps: 2000, frame_skip: Some(1), repeats: 1, seed: 3 };
         let r = bench_env("point-imaze-trap", &PointMazeConfig::trap_default(), &opts).expect("bench");
         assert_eq!((r.steps, r.frame_skip, r.task.as_str()), (2000, 1, "point-imaze-trap"));
-        assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0);
+        assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0 && r.reset_us > 0.0);
         assert!((r.env_us_per_step * r.env_steps_per_sec - 1e6).abs() < 1.0);
         assert!((r.overhead_pct - 100.0 * (r.env_us_per_step / r.bare_us_per_step - 1.0)).abs() < 1e-6);
         let text = r.to_string();
