@@ -136,10 +136,13 @@ pub struct World {
 
 // SAFETY: a `World` exclusively owns its C++ objects: every `rsa_world` has its own collision
 // configuration, dispatcher, broadphase, solver, shapes and bodies, and no pointer to them escapes
-// this type, so moving it to another thread moves all of it. The only process-wide Bullet state on
-// the shim's paths is the global contact callbacks and profiler hooks, which are only read (the
-// shim never sets them). `World` is not `Sync`: all mutation goes
-// through `&mut self`, and `&self` methods only read body state.
+// this type, so moving it to another thread moves all of it, and no two worlds share an object.
+// Bullet's process-wide state on the shim's paths is (a) settings and callbacks (contact callbacks,
+// profiler hooks, `gDisableDeactivation`, ...), which are only read, never set by the shim, and (b)
+// statistics counters such as `gNumSplitImpulseRecoveries`, plain ints that the solver increments
+// and nothing reads: worlds stepping on two threads race on those counters only, which cannot
+// change any world's state. `World` is not `Sync`: mutation goes through `&mut self`, and `&self`
+// methods only read body state.
 unsafe impl Send for World {}
 
 impl World {
