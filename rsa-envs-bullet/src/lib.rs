@@ -1,1 +1,23 @@
 //! rsa-envs-bullet: the tasks of the paper on Debian's Bullet, through a small C++ shim.
+//!
+//! The point maze ([`PointMaze`], tasks `point-imaze` and `point-imaze-trap`) is built from a
+//! GR-style text map ([`MazeMap`] -> [`MazeLayout`]) into a Bullet [`World`]. All `unsafe` code lives
+//! in the private `ffi` module; everything else is safe Rust.
+
+mod error;
+#[allow(unsafe_code)]
+mod ffi;
+
+pub use error::Error;
+pub use ffi::{BodyId, BodyState, PointParams, Real, SphereDesc, Status, World, real_to_f32};
+mod maze;
+mod point_maze;
+
+pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
+pub use point_maze::{
+    POINT_IMAZE, POINT_IMAZE_TRAP, PointMaze, PointMazeConfig, PointMazeFactory, PointMazeTrapConfig,
+    point_maze_defaults, point_maze_tasks,
+};
+mod bench;
+
+pub use bench::{BenchOptions, EnvBenchReport, GR_POINT_MAZE_STEPS_PER_SEC, bench_env};

@@ -1,0 +1,171 @@
+//! `rsa bench env`: env steps per second with random actions beside the bare Bullet step rate.
+
+use crate::{PointMazeConfig, PointMazeFactory, Real};
+use rand::RngExt;
+use rsa_core::{EnvError, EnvFactory};
+use serde::Serialize;
+use std::time::Instant;
+
+/// What to measure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BenchOptions {
+    /// Env steps per timed run (default: 200_000).
+    pub steps: u64,
+    /// Overrides the task's frame skip (physics steps per env step) when set.
+    pub frame_skip: Option<u32>,
+    /// Timed runs of each loop, env and bare alternating; the report gives the medians (default: 5).
+    pub repeats: usize,
+    /// Seed of the random actions and resets (default: 0).
+    pub seed: u64,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        Self { steps: 200_000, frame_skip: None, repeats: 5, seed: 0 }
+    }
+}
+
+/// The result of [`bench_env`] (serialised by `rsa bench env --json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvBenchReport {
+    /// Task name.
+    pub task: String,
+    /// Env steps per timed run.
+    pub steps: u64,
+    /// Physics steps per env step.
+    pub frame_skip: u32,
+    /// Physics time step in seconds.
+    pub dt: f32,
+    /// Scalar type of the linked Bullet build (`f32` or `f64`).
+    pub precision: &'static str,
+    /// Env steps per second through `dyn Env::step` with uniform random actions (median of the runs),
+    /// manual resets (when the agent falls into a pit) included.
+    pub env_steps_per_sec: f64,
+    /// Microseconds per env step.
+    pub env_us_per_step: f64,
+    /// The same scene's control steps per second looped inside C++ (the engine's own limit).
+    pub bare_steps_per_sec: f64,
+    /// Microseconds per bare control step.
+    pub bare_us_per_step: f64,
+    /// Env overhead over bare stepping: `100 * (env_us / bare_us - 1)`.
+    pub overhead_pct: f64,
+    /// Manual resets done during the timed env runs (all runs together).
+    pub manual_resets: u64,
+    /// Microseconds per `manual_reset` (a world rebuild), timed over 1000 resets.
+    pub reset_us: f64,
+}
+
+/// Measures task `name` built from `cfg`: `opts.repeats` timed runs of `opts.steps` random-action
+/// env steps (a manual reset whenever the agent is irreversible, as a supervisor would), and as many
+/// runs of the bare C++ loop on a fresh world of the same scene. Single-threaded.
+pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Result<EnvBenchReport, EnvError> {
+    let cfg = match opts.frame_skip {
+        Some(k) => cfg.clone().with_frame_skip(k),
+        None => cfg.clone(),
+    };
+    let factory = PointMazeFactory::new(name, cfg.clone())?;
+    let repeats = opts.repeats.max(1);
+    let mut env_secs = Vec::with_capacity(repeats);
+    let mut bare_secs = Vec::with_capacity(repeats);
+    let mut manual_resets = 0;
+    for rep in 0..repeats {
+        let mut env = factory.make(opts.seed)?;
+        let mut rng = rsa_core::stream(opts.seed.wrapping_add(rep as u64), "bench-env");
+        let mut action = [0.0f32; 2];
+        let t0 = Instant::now();
+        for _ in 0..opts.steps {
+            action[0] = rng.random_range(-1.0..=1.0);
+            action[1] = rng.random_range(-1.0..=1.0);
+            env.step(&action)?;
+            if env.is_irreversible() {
+                env.manual_reset(&mut rng)?;
+                manual_resets += 1;
+            }
+        }
+        env_secs.push(t0.elapsed().as_secs_f64());
+
+        let mut maze = factory.make_maze()?;
+        bare_secs.push(maze.bench_bare(opts.steps, opts.seed.wrapping_add(rep as u64))?);
+    }
+    let mut env = factory.make(opts.seed)?;
+    let mut rng = rsa_core::stream(opts.seed, "bench-reset");
+    let t0 = Instant::now();
+    for _ in 0..RESETS_TIMED {
+        env.manual_reset(&mut rng)?;
+    }
+    let reset_us = 1e6 * t0.elapsed().as_secs_f64() / RESETS_TIMED as f64;
+    let env_s = median(&mut env_secs);
+    let bare_s = median(&mut bare_secs);
+    let n = opts.steps.max(1) as f64;
+    Ok(EnvBenchReport {
+        task: name.to_string(),
+        steps: opts.steps,
+        frame_skip: cfg.frame_skip,
+        dt: cfg.dt,
+        precision: if std::mem::size_of::<Real>() == 8 { "f64" } else { "f32" },
+        env_steps_per_sec: n / env_s,
+        env_us_per_step: 1e6 * env_s / n,
+        bare_steps_per_sec: n / bare_s,
+        bare_us_per_step: 1e6 * bare_s / n,
+        overhead_pct: 100.0 * (env_s / bare_s - 1.0),
+        manual_resets,
+        reset_us,
+    })
+}
+
+/// Manual resets timed for [`EnvBenchReport::reset_us`].
+const RESETS_TIMED: u32 = 1000;
+
+/// Gymnasium-Robotics PointMaze_UMaze-v3 env steps/s on this machine kind (../shared/PEERS.md).
+pub const GR_POINT_MAZE_STEPS_PER_SEC: f64 = 40_698.0;
+
+impl std::fmt::Display for EnvBenchReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "{}: {} steps, dt {} x frame_skip {}, Bullet {}, {} manual resets ({:.1} us each)",
+            self.task,
+            self.steps,
+            self.dt,
+            self.frame_skip,
+            self.precision,
+            self.manual_resets,
+            self.reset_us
+        )?;
+        writeln!(
+            f,
+            "  env   {:>12.0} steps/s  {:>7.2} us/step  ({:.1}x GR PointMaze's {:.0} steps/s)",
+            self.env_steps_per_sec,
+            self.env_us_per_step,
+            self.env_steps_per_sec / GR_POINT_MAZE_STEPS_PER_SEC,
+            GR_POINT_MAZE_STEPS_PER_SEC
+        )?;
+        write!(
+            f,
+            "  bare  {:>12.0} steps/s  {:>7.2} us/step  (env overhead {:+.1}%)",
+            self.bare_steps_per_sec, self.bare_us_per_step, self.overhead_pct
+        )
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bench_reports_consistent_rates_and_applies_the_frame_skip() {
+        let opts = BenchOptions { steps: 2000, frame_skip: Some(1), repeats: 1, seed: 3 };
+        let r = bench_env("point-imaze-trap", &PointMazeConfig::trap_default(), &opts).expect("bench");
+        assert_eq!((r.steps, r.frame_skip, r.task.as_str()), (2000, 1, "point-imaze-trap"));
+        assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0 && r.reset_us > 0.0);
+        assert!((r.env_us_per_step * r.env_steps_per_sec - 1e6).abs() < 1.0);
+        assert!((r.overhead_pct - 100.0 * (r.env_us_per_step / r.bare_us_per_step - 1.0)).abs() < 1e-6);
+        let text = r.to_string();
+        assert!(text.contains("point-imaze-trap") && text.contains("bare"), "{text}");
+    }
+}
