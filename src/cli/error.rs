@@ -19,6 +19,9 @@ pub enum CliError {
         /// Why.
         source: std::io::Error,
     },
+    /// Drawing or serialising output failed.
+    #[error("{0}")]
+    Render(String),
 }
 
 impl CliError {

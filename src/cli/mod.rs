@@ -1,9 +1,11 @@
 //! Command-line interface: argument types and dispatch. Every error is printed as one message
 //! naming the field and the allowed values, with exit code 2.
 
+mod bench;
 mod error;
 mod listing;
 mod progress_bar;
+mod render;
 mod train;
 
 use std::path::PathBuf;
@@ -30,6 +32,11 @@ enum Command {
     Plugins,
     /// List the registered tasks with their dimensions.
     Tasks,
+    /// Draw a maze task top-down as PNG.
+    Render(render::RenderArgs),
+    /// Benchmarks: env, linear models, learner.
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
 }
 
 /// Where the config comes from, shared by `train` and `config`.
@@ -77,5 +84,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             Ok(())
         }
         Command::Tasks => listing::tasks(&registry),
+        Command::Render(a) => render::render(&registry, &a),
+        Command::Bench(c) => bench::bench(&registry, &c),
     }
 }

@@ -1,5 +1,6 @@
 //! Registration of every built-in plugin, one file per crate of origin.
 
+mod bullet;
 mod core;
 mod linear;
 mod neural;
@@ -10,6 +11,7 @@ use crate::{PluginError, Registry};
 /// Registers all built-ins.
 pub fn register_all(r: &mut Registry) -> Result<(), PluginError> {
     core::register(r)?;
+    bullet::register(r)?;
     rsa::register(r)?;
     linear::register(r)?;
     neural::register(r)?;

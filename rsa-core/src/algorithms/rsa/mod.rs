@@ -13,6 +13,8 @@ mod forward_phase;
 mod goals;
 mod labels;
 mod reset_phase;
+#[cfg(all(test, feature = "testing"))]
+mod tests;
 mod training;
 
 pub use candidates::Candidates;

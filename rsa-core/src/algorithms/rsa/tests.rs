@@ -1,0 +1,223 @@
+//! Unit tests of RSA's rules on the toy room, with stub estimator and successor features.
+
+use super::*;
+use crate::builtin::{CountExplorerConfig, UniformPolicyConfig};
+use crate::testing::{PointRoom, PointRoomConfig};
+use crate::{Checkpoint, DataRequest, Env, ModelError, PairBatch, SfBatch, Stats};
+
+/// `I(s, g) = exp(-||s - g|| / scale)`: a fixed, known reachability.
+#[derive(Clone)]
+struct DistanceSie {
+    scale: f32,
+}
+impl Checkpoint for DistanceSie {
+    fn save_state(&self) -> Result<Vec<u8>, ModelError> {
+        Ok(vec![])
+    }
+    fn load_state(&mut self, _: &[u8]) -> Result<(), ModelError> {
+        Ok(())
+    }
+}
+impl ReachabilityEstimator for DistanceSie {
+    fn state_dim(&self) -> usize {
+        2
+    }
+    fn goal_dim(&self) -> usize {
+        2
+    }
+    fn predict(&mut self, s: &[f32], g: &[f32], out: &mut [f32]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = (-crate::l2(&s[2 * i..2 * i + 2], &g[2 * i..2 * i + 2]) / self.scale).exp();
+        }
+    }
+    fn fit(&mut self, _: PairBatch<'_>) -> Result<Stats, ModelError> {
+        Ok(Stats::new())
+    }
+    fn data_request(&self) -> DataRequest {
+        DataRequest::Minibatch { size: 8 }
+    }
+}
+
+/// `psi = 0` for states with `x > x_trap`, else 1.
+#[derive(Clone)]
+struct RegionSf {
+    x_trap: f32,
+}
+impl Checkpoint for RegionSf {
+    fn save_state(&self) -> Result<Vec<u8>, ModelError> {
+        Ok(vec![])
+    }
+    fn load_state(&mut self, _: &[u8]) -> Result<(), ModelError> {
+        Ok(())
+    }
+}
+impl SuccessorFeatures for RegionSf {
+    fn state_dim(&self) -> usize {
+        2
+    }
+    fn action_dim(&self) -> usize {
+        2
+    }
+    fn predict(&mut self, s: &[f32], _a: &[f32], out: &mut [f32]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = if s[2 * i] > self.x_trap { 0.0 } else { 1.0 };
+        }
+    }
+    fn update(&mut self, _: SfBatch<'_>) -> Result<Stats, ModelError> {
+        Ok(Stats::new())
+    }
+    fn data_request(&self) -> DataRequest {
+        DataRequest::Minibatch { size: 16 }
+    }
+}
+
+fn rsa(cfg: RsaConfig, sie_scale: f32, x_trap: f32) -> (Rsa, PointRoom) {
+    let room = PointRoom::new(PointRoomConfig::with_corner_trap()).unwrap();
+    let task = TaskInfo::from_env(&room, 256, &mut stream(1, "pool"));
+    let parts = RsaParts {
+        forward: Box::new(UniformPolicyConfig::default().init(2, 2, 2, 1)),
+        reset: Box::new(UniformPolicyConfig::default().init(2, 2, 2, 2)),
+        estimator: Box::new(DistanceSie { scale: sie_scale }),
+        successor_features: Box::new(RegionSf { x_trap }),
+        explorer: Box::new(CountExplorerConfig::default().init(2).unwrap()),
+    };
+    (Rsa::new(cfg, task, parts, 3).unwrap(), room)
+}
+
+/// Drives `agent` on `env` for `steps`, returning all events.
+fn drive(agent: &mut Rsa, env: &mut PointRoom, steps: usize) -> Vec<AgentEvent> {
+    let mut events = vec![];
+    let mut unit = [0.0; 2];
+    for i in 0..steps {
+        let obs = env.observe();
+        agent.act(&obs, &mut unit).unwrap();
+        env.step(&unit).unwrap();
+        let next = env.observe();
+        let fb = agent
+            .observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i as u64 + 1 })
+            .unwrap();
+        events.extend(fb.events);
+        events.extend(std::mem::take(&mut agent.cur.pending));
+        if env.is_irreversible() {
+            env.manual_reset(&mut stream(i as u64, "r")).unwrap();
+            agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
+        }
+    }
+    events
+}
+
+#[test]
+fn selected_goal_is_in_the_band_whenever_a_candidate_is() {
+    let cfg = RsaConfig { sf_warmup: u64::MAX, ..RsaConfig::default() };
+    let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+    let mut unit = [0.0; 2];
+    let obs = env.observe();
+    agent.on_manual_reset(&obs, &ResetCause::Initial).unwrap();
+    drive(&mut agent, &mut env, 400); // fill B_r and G
+    let (l1, l2) = (agent.cfg.lambda1, agent.cfg.lambda2);
+    let mut checked = 0;
+    for _ in 0..300 {
+        agent.cur.last = None;
+        let s = env.observe().state;
+        let (g, score, how) = agent.get_informative_goal(&s);
+        // Re-score the very candidate list the selection saw.
+        let cands = agent.scratch.candidates.clone();
+        let states = agent.scratch.score_states.clone();
+        let n_s = states.len() / 2;
+        let mut cross = vec![0.0; n_s * cands.len() / 2];
+        agent.sie.predict_cross(&states, &cands, &mut cross);
+        let scores: Vec<f32> = cross.chunks_exact(n_s).map(|r| r.iter().sum::<f32>() / n_s as f32).collect();
+        let any_informative = scores.iter().any(|s| (l1..=l2).contains(s));
+        let score = score.unwrap();
+        assert_eq!(any_informative, how == "informative", "how = {how}");
+        if any_informative {
+            assert!((l1..=l2).contains(&score), "picked {g:?} with score {score} outside the band");
+            checked += 1;
+        }
+        agent.act(&env.observe(), &mut unit).unwrap();
+    }
+    assert!(checked > 100, "the band was rarely populated ({checked}); the test says little");
+}
+
+#[test]
+fn forward_phase_aborts_when_psi_falls_below_lambda3() {
+    let cfg = RsaConfig {
+        sf_warmup: 0,
+        lambda3: AbortThreshold::Absolute { value: 0.5 },
+        lambda1: 0.0,
+        lambda2: 1.0, // every state is informative: the forward phase starts at once
+        ..RsaConfig::default()
+    };
+    let (mut agent, mut env) = rsa(cfg, 0.3, 0.6);
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    // Start in the psi = 0 region: the first forward action must be aborted.
+    env.set_state(&[0.65, 0.5]).unwrap();
+    let mut unit = [0.0; 2];
+    agent.act(&env.observe(), &mut unit).unwrap();
+    assert_eq!(agent.phase(), Phase::Reset, "no abort in the psi = 0 region");
+    let events = std::mem::take(&mut agent.cur.pending);
+    assert!(
+        events
+            .iter()
+            .any(|e| matches!(e, AgentEvent::Abort { psi, lambda3 } if *psi == 0.0 && *lambda3 == 0.5))
+    );
+    // The penalty transition went to pi_f's buffer as a terminal transition.
+    assert_eq!(agent.pi_f.buffer().len(), 1);
+    // Where psi = 1 there is no abort.
+    env.set_state(&[0.2, 0.5]).unwrap();
+    agent.act(&env.observe(), &mut unit).unwrap(); // reset phase ends at once (band = [0, 1])
+    assert_eq!(agent.phase(), Phase::Forward);
+}
+
+#[test]
+fn after_a_failure_the_next_goal_is_the_final_achieved_goal() {
+    let cfg =
+        RsaConfig { sf_warmup: u64::MAX, t_forward: 5, lambda1: 0.0, lambda2: 1.0, ..RsaConfig::default() };
+    let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    let mut seen = 0;
+    let mut unit = [0.0; 2];
+    for i in 0..500 {
+        let obs = env.observe();
+        agent.act(&obs, &mut unit).unwrap();
+        env.step(&unit).unwrap();
+        let next = env.observe();
+        let k = agent.iteration();
+        agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
+        if agent.iteration() > k && matches!(agent.cur.last, Some(Outcome::Failed { .. })) {
+            assert_eq!(agent.goal(), &next.achieved_goal[..], "next goal is not m(s_T)");
+            seen += 1;
+        }
+        if env.is_irreversible() {
+            env.manual_reset(&mut stream(i, "r")).unwrap();
+            agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
+        }
+    }
+    assert!(seen > 5, "too few failures observed: {seen}");
+}
+
+#[test]
+fn candidate_set_stays_bounded() {
+    let cfg = RsaConfig { sf_warmup: u64::MAX, t_forward: 3, candidate_capacity: 16, ..RsaConfig::default() };
+    let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    drive(&mut agent, &mut env, 3000);
+    assert!(agent.iteration() > 100, "only {} iterations", agent.iteration());
+    assert_eq!(agent.candidates().len(), 16);
+}
+
+#[test]
+fn save_and_load_restore_identical_behaviour() {
+    let (mut a, mut env_a) = rsa(RsaConfig { sf_warmup: 100, ..RsaConfig::default() }, 0.3, 0.8);
+    a.on_manual_reset(&env_a.observe(), &ResetCause::Initial).unwrap();
+    drive(&mut a, &mut env_a, 700);
+    let saved = a.save_state().unwrap();
+    let state = env_a.observe().state;
+    let (mut b, mut env_b) = rsa(RsaConfig { sf_warmup: 100, ..RsaConfig::default() }, 0.3, 0.8);
+    b.load_state(&saved).unwrap();
+    env_b.set_state(&state).unwrap();
+    let ea = drive(&mut a, &mut env_a, 500);
+    let eb = drive(&mut b, &mut env_b, 500);
+    assert_eq!(ea, eb);
+    assert_eq!(env_a.observe(), env_b.observe());
+}
