@@ -157,5 +157,12 @@ impl Rsa {
         v.sort_by(f32::total_cmp);
         let idx = ((v.len() - 1) as f32 * quantile).round() as usize;
         self.cur.psi_ref = Some(v[idx]);
+        tracing::debug!(
+            step = self.cur.env_steps,
+            psi_min = v[0],
+            psi_ref = v[idx],
+            psi_max = v[v.len() - 1],
+            "psi quantile"
+        );
     }
 }
