@@ -1,7 +1,7 @@
 # rsa — one-command set-up, demo and tests. `make demo` and `make test` install what is missing.
 SHELL := /bin/bash
 CARGO ?= cargo
-APT_PACKAGES := libbullet-dev libclang-dev pkg-config valgrind
+APT_PACKAGES := libbullet-dev libclang-dev pkg-config valgrind fonts-dejavu-core
 DEMO_ARGS ?=
 
 .PHONY: deps build demo test fmt lint unit valgrind bench clean

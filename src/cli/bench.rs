@@ -15,6 +15,69 @@ pub enum BenchCommand {
     Linear(LinearArgs),
     /// SAC updates/s with the machine's peak matmul rate measured in the same run.
     Learner(LearnerArgs),
+    /// Cost of one RSA goal selection at k = 10^2 and 10^4 iterations, and loop steps/s.
+    Curriculum(CurriculumArgs),
+}
+
+/// Arguments of `rsa bench curriculum`.
+#[derive(Debug, Args)]
+pub struct CurriculumArgs {
+    #[command(flatten)]
+    pub config: super::ConfigArgs,
+    /// Env steps of the whole-loop measurement (0 skips it).
+    #[arg(long, default_value_t = 4000)]
+    pub loop_steps: u64,
+    /// Timed selections per k.
+    #[arg(long, default_value_t = 200)]
+    pub repeats: usize,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `rsa bench curriculum` reports.
+#[derive(Debug, serde::Serialize)]
+pub struct CurriculumReport {
+    /// Selection cost per k.
+    pub selection: Vec<rsa::core::algorithms::rsa::bench::SelectionCost>,
+    /// Median cost at the largest k over the smallest.
+    pub ratio: f64,
+    /// Env steps of the loop measurement.
+    pub loop_steps: u64,
+    /// Whole-loop env steps/s with the config's plugins (learning included).
+    pub loop_steps_per_s: f64,
+}
+
+fn curriculum(registry: &Registry, a: &CurriculumArgs) -> Result<CurriculumReport, CliError> {
+    use rsa::core::algorithms::rsa::{RsaConfig, RsaParts, bench::goal_selection_cost};
+    use rsa::plugins::{BuildContext, parse_params};
+    let cfg = super::train::load_config(registry, &a.config)?;
+    let factory = registry.build_task(&cfg.task)?;
+    let env = factory.make(cfg.seed).map_err(|e| rsa::plugins::PluginError::build("the task", e))?;
+    let task =
+        rsa::core::TaskInfo::from_env(env.as_ref(), 4096, &mut rsa::core::stream(cfg.seed, "task/goal_pool"));
+    let ctx = BuildContext { task: &task, seed: cfg.seed, registry, config: &cfg };
+    let by = "rsa bench curriculum";
+    let parts = RsaParts {
+        forward: ctx.learner("forward_policy", by)?,
+        reset: ctx.learner("reset_policy", by)?,
+        estimator: ctx.estimator("estimator", by)?,
+        successor_features: ctx.successor_features("successor_features", by)?,
+        explorer: ctx.explorer("explorer", by)?,
+    };
+    let rsa_cfg: RsaConfig = parse_params("algorithm", &cfg.algorithm.params)?;
+    let selection = goal_selection_cost(rsa_cfg, task, parts, &[100, 10_000], a.repeats)?;
+    let ratio = selection[1].median_us / selection[0].median_us.max(1e-9);
+    let mut loop_cfg = cfg.clone();
+    loop_cfg.train.steps = a.loop_steps;
+    loop_cfg.train.eval_every = a.loop_steps.max(1);
+    let mut loop_steps_per_s = 0.0;
+    if a.loop_steps > 0 {
+        let mut exp = rsa::plugins::Experiment::build(&loop_cfg, registry, None, false)?;
+        let s = exp.trainer.run(&mut ())?;
+        loop_steps_per_s = s.env_steps as f64 / s.wall_time_s.max(1e-9);
+    }
+    Ok(CurriculumReport { selection, ratio, loop_steps: a.loop_steps, loop_steps_per_s })
 }
 
 /// Arguments of `rsa bench env`.
@@ -124,5 +187,6 @@ pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
                 .map_err(|e| rsa::plugins::PluginError::build("sac", e))?;
             print(&r, a.json)
         }
+        BenchCommand::Curriculum(a) => print(&curriculum(registry, a)?, a.json),
     }
 }

@@ -7,6 +7,7 @@
 //! [`training`]). The trainer drives this one env step at a time through [`Agent::act`] and
 //! [`Agent::observe`]. See `README.md` beside this file for the map from code to paper.
 
+pub mod bench;
 mod candidates;
 mod config;
 mod forward_phase;
