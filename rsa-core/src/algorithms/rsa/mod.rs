@@ -74,6 +74,8 @@ struct Cursor {
     reset_len: u64,
     pending: Vec<AgentEvent>,
     phase_ended: bool,
+    /// Model refits skipped after a numeric failure.
+    numeric_failures: u64,
 }
 
 /// The RSA agent.
@@ -132,6 +134,7 @@ impl Rsa {
             reset_len: cfg.t_reset,
             pending: vec![],
             phase_ended: false,
+            numeric_failures: 0,
         };
         Ok(Self {
             b_f: LabelledPairs::new(spec.state_dim, spec.goal_dim, cfg.sie_capacity),

@@ -4,7 +4,7 @@
 
 use super::Rsa;
 use crate::{
-    ActMode, DataRequest, Error, Phase, SfBatch, Stats, StepRecord, Transition, TransitionBatch,
+    ActMode, DataRequest, Error, ModelError, Phase, SfBatch, Stats, StepRecord, Transition, TransitionBatch,
     TransitionDims, l2,
 };
 
@@ -12,6 +12,19 @@ use crate::{
 const EXPLORER_BATCH: usize = 32;
 /// Samples behind each psi quantile estimate.
 const QUANTILE_SAMPLES: usize = 256;
+
+/// A singular or non-finite numeric failure of one refit keeps the previous model (the models
+/// guarantee that) and training goes on; it is logged and counted. Other errors end the run.
+fn skip_numeric_failure(r: Result<Stats, Error>, what: &str, failures: &mut u64) -> Result<Stats, Error> {
+    match r {
+        Err(Error::Model(e @ (ModelError::Singular { .. } | ModelError::NonFinite { .. }))) => {
+            *failures += 1;
+            tracing::warn!("{what} skipped, previous model kept: {e}");
+            Ok(Stats::new().with("errors/numeric_failures", *failures as f64))
+        }
+        other => other,
+    }
+}
 
 /// Reusable memory of the training steps (never part of the state).
 #[derive(Clone)]
@@ -71,7 +84,8 @@ impl Rsa {
         let mut stats = Stats::new();
         let t = self.cur.env_steps;
         if self.scratch.visited.len() >= EXPLORER_BATCH * self.task.spec.state_dim {
-            stats.extend(&self.explorer.update(&self.scratch.visited)?);
+            let r = self.explorer.update(&self.scratch.visited).map_err(Error::from);
+            stats.extend(&skip_numeric_failure(r, "explorer update", &mut self.cur.numeric_failures)?);
             self.scratch.visited.clear();
         }
         if self.cfg.use_sf {
@@ -80,7 +94,8 @@ impl Rsa {
                 DataRequest::Window { .. } => t.is_multiple_of(self.cfg.sf_refit_every),
             };
             if due && self.sf_data.len() >= 64 {
-                stats.extend(&self.train_psi()?);
+                let r = self.train_psi();
+                stats.extend(&skip_numeric_failure(r, "psi update", &mut self.cur.numeric_failures)?);
             }
             if t >= self.cfg.sf_warmup && t.is_multiple_of(self.cfg.psi_quantile_every) {
                 self.update_psi_quantile();
@@ -90,11 +105,13 @@ impl Rsa {
             match self.sie.data_request() {
                 DataRequest::Minibatch { size } if t.is_multiple_of(self.cfg.sie_train_every) => {
                     let batch = self.b_f.minibatch(size, &mut self.rng);
-                    stats.extend(&self.sie.fit(batch)?);
+                    let r = self.sie.fit(batch).map_err(Error::from);
+                    stats.extend(&skip_numeric_failure(r, "SIE fit", &mut self.cur.numeric_failures)?);
                 }
                 DataRequest::Window { len } if t.is_multiple_of(self.cfg.sie_refit_every) => {
                     let batch = self.b_f.window(len);
-                    stats.extend(&self.sie.fit(batch)?);
+                    let r = self.sie.fit(batch).map_err(Error::from);
+                    stats.extend(&skip_numeric_failure(r, "SIE fit", &mut self.cur.numeric_failures)?);
                 }
                 _ => {}
             }
