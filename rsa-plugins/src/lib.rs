@@ -8,6 +8,7 @@
 //! then `[explorer] kind = "my-explorer"` in the TOML selects it.
 
 mod builtin;
+pub mod compare;
 mod config;
 mod error;
 mod experiment;

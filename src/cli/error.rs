@@ -11,6 +11,9 @@ pub enum CliError {
     /// Training failed.
     #[error(transparent)]
     Core(#[from] rsa::core::Error),
+    /// Some runs of a command failed (the message lists them).
+    #[error("{0}")]
+    Failed(String),
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {

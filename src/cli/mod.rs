@@ -1,6 +1,7 @@
 //! Command-line interface: argument types and dispatch. Every error is printed as one message
 //! naming the field and the allowed values, with exit code 2.
 
+mod compare;
 mod error;
 mod listing;
 mod progress_bar;
@@ -30,6 +31,8 @@ enum Command {
     Plugins,
     /// List the registered tasks with their dimensions.
     Tasks,
+    /// Run algorithms x seeds in parallel; write summary.csv, summary.md and a Fig. 4-style PNG.
+    Compare(compare::CompareArgs),
 }
 
 /// Where the config comes from, shared by `train` and `config`.
@@ -77,5 +80,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             Ok(())
         }
         Command::Tasks => listing::tasks(&registry),
+        Command::Compare(a) => compare::compare(&registry, &a),
     }
 }

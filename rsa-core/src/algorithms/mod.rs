@@ -1,6 +1,8 @@
 //! Reset-free algorithms built from the core traits, and the parts they share.
 
 mod goal_policy;
+pub mod lnt;
+pub mod r3l;
 mod random_goals;
 pub mod rsa;
 

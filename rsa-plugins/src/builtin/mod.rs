@@ -1,5 +1,6 @@
 //! Registration of every built-in plugin, one file per crate of origin.
 
+mod baselines;
 mod core;
 mod linear;
 mod neural;
@@ -11,6 +12,7 @@ use crate::{PluginError, Registry};
 pub fn register_all(r: &mut Registry) -> Result<(), PluginError> {
     core::register(r)?;
     rsa::register(r)?;
+    baselines::register(r)?;
     linear::register(r)?;
     neural::register(r)?;
     Ok(())

@@ -1,0 +1,163 @@
+//! The compare file: a base experiment (the usual schema, without `[algorithm]`) plus a
+//! `[compare]` table naming the algorithms, the seeds and per-algorithm parameters.
+//!
+//! ```toml
+//! [compare]
+//! algorithms = ["rsa", "lnt", "r3l-mg"]
+//! seeds = [0, 1, 2, 3, 4]
+//! jobs = 2                      # parallel runs (default: the number of cores)
+//! [compare.params.lnt]          # merged into `[algorithm]` of the lnt runs
+//! q_min = -25.0
+//! [task]
+//! kind = "point-imaze-trap"
+//! # ... forward_policy, reset_policy, estimator, successor_features, explorer
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::{ExperimentConfig, PluginError, Registry, apply_override};
+
+/// The `[compare]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompareSection {
+    /// Registered algorithm names, each run with every seed (required, non-empty, distinct).
+    pub algorithms: Vec<String>,
+    /// Run seeds (default: `[0, 1, 2, 3, 4]`).
+    #[serde(default = "five_seeds")]
+    pub seeds: Vec<u64>,
+    /// Runs in parallel; 0 = the number of cores (default: 0).
+    #[serde(default)]
+    pub jobs: usize,
+    /// Per-algorithm parameters, merged into that algorithm's `[algorithm]` section.
+    #[serde(default)]
+    pub params: BTreeMap<String, toml::Table>,
+}
+
+fn five_seeds() -> Vec<u64> {
+    vec![0, 1, 2, 3, 4]
+}
+
+/// A parsed compare file: the section and the base experiment table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompareConfig {
+    /// What to compare.
+    pub compare: CompareSection,
+    /// Everything else: the experiment every run shares.
+    pub base: toml::Table,
+}
+
+/// One run of the plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedRun {
+    /// Algorithm name.
+    pub algorithm: String,
+    /// Run seed.
+    pub seed: u64,
+    /// The resolved experiment.
+    pub config: ExperimentConfig,
+    /// Its run directory.
+    pub dir: PathBuf,
+}
+
+/// Every run, resolved and validated before anything starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparePlan {
+    /// Runs in algorithm-major order.
+    pub runs: Vec<PlannedRun>,
+    /// Parallel runs (resolved: never 0).
+    pub jobs: usize,
+    /// Algorithms in the order given.
+    pub algorithms: Vec<String>,
+}
+
+impl CompareConfig {
+    /// Parses the compare file and applies `key.path=value` overrides to the base experiment
+    /// (`compare.*` keys override the `[compare]` table).
+    pub fn parse(text: &str, overrides: &[String]) -> Result<Self, PluginError> {
+        let mut table: toml::Table =
+            text.parse().map_err(|e: toml::de::Error| PluginError::Parse(e.to_string()))?;
+        for o in overrides {
+            apply_override(&mut table, o)?;
+        }
+        let section = table.remove("compare").ok_or_else(|| {
+            PluginError::invalid("compare", "missing", "a [compare] table with `algorithms = [...]`")
+        })?;
+        let compare: CompareSection = section
+            .try_into()
+            .map_err(|e: toml::de::Error| PluginError::Parse(format!("[compare]: {}", e.message())))?;
+        if table.contains_key("algorithm") {
+            return Err(PluginError::invalid(
+                "algorithm",
+                "a table",
+                "not allowed in a compare file; put algorithm parameters under [compare.params.<name>]",
+            ));
+        }
+        let cfg = Self { compare, base: table };
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    fn validate(&self) -> Result<(), PluginError> {
+        let c = &self.compare;
+        if c.algorithms.is_empty() {
+            return Err(PluginError::invalid("compare.algorithms", "[]", "at least one algorithm name"));
+        }
+        if c.seeds.is_empty() {
+            return Err(PluginError::invalid("compare.seeds", "[]", "at least one seed"));
+        }
+        for (i, a) in c.algorithms.iter().enumerate() {
+            if c.algorithms[..i].contains(a) {
+                return Err(PluginError::invalid("compare.algorithms", a, "distinct names"));
+            }
+        }
+        for (i, s) in c.seeds.iter().enumerate() {
+            if c.seeds[..i].contains(s) {
+                return Err(PluginError::invalid("compare.seeds", s, "distinct seeds"));
+            }
+        }
+        if let Some(name) = c.params.keys().find(|k| !c.algorithms.contains(k)) {
+            return Err(PluginError::invalid(
+                format!("compare.params.{name}"),
+                name,
+                format!("one of the compared algorithms ({})", c.algorithms.join(", ")),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The experiment of one (algorithm, seed), resolved against `registry`.
+    pub fn experiment(
+        &self,
+        algorithm: &str,
+        seed: u64,
+        registry: &Registry,
+    ) -> Result<ExperimentConfig, PluginError> {
+        let mut t = self.base.clone();
+        let mut alg = self.compare.params.get(algorithm).cloned().unwrap_or_default();
+        alg.insert("kind".into(), toml::Value::String(algorithm.into()));
+        t.insert("algorithm".into(), toml::Value::Table(alg));
+        t.insert("seed".into(), toml::Value::Integer(seed as i64));
+        let text = toml::to_string(&t).map_err(|e| PluginError::Parse(e.to_string()))?;
+        ExperimentConfig::load(&text, &[], registry)
+    }
+
+    /// Resolves every run (an error in any run's config stops everything before it starts).
+    /// Run directories are `out/<algorithm>/seed_<seed>`.
+    pub fn plan(&self, registry: &Registry, out: &Path) -> Result<ComparePlan, PluginError> {
+        let mut runs = vec![];
+        for a in &self.compare.algorithms {
+            for &seed in &self.compare.seeds {
+                let config = self.experiment(a, seed, registry)?;
+                let dir = out.join(a).join(format!("seed_{seed}"));
+                runs.push(PlannedRun { algorithm: a.clone(), seed, config, dir });
+            }
+        }
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let jobs = if self.compare.jobs == 0 { cores } else { self.compare.jobs };
+        Ok(ComparePlan { jobs: jobs.min(runs.len()).max(1), runs, algorithms: self.compare.algorithms.clone() })
+    }
+}

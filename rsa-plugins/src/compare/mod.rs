@@ -1,0 +1,10 @@
+//! `rsa compare`: algorithms x seeds from one config, run in parallel across the cores (one
+//! numeric thread per run), aggregated into `summary.csv` and a Markdown table.
+
+mod aggregate;
+mod compare_config;
+mod runner;
+
+pub use aggregate::{AlgorithmSummary, CompareSummary, SUMMARY_HEADER, SummaryRow, aggregate_dir};
+pub use compare_config::{CompareConfig, ComparePlan, CompareSection, PlannedRun};
+pub use runner::{RunOutcome, run_plan};

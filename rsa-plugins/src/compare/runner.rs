@@ -1,0 +1,73 @@
+//! Runs a [`ComparePlan`]: a fixed pool of worker threads takes runs from a shared queue; each run
+//! executes inside its own one-thread rayon pool, so numeric libraries use one core per run.
+
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rsa_core::trainer::Summary;
+
+use super::{ComparePlan, PlannedRun};
+use crate::{Experiment, PluginError, Registry};
+
+/// How one run ended.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    /// Algorithm name.
+    pub algorithm: String,
+    /// Run seed.
+    pub seed: u64,
+    /// Run directory.
+    pub dir: std::path::PathBuf,
+    /// The trainer's summary, or the error message.
+    pub result: Result<Summary, String>,
+}
+
+fn run_one(run: &PlannedRun, registry: &Registry) -> Result<Summary, PluginError> {
+    let threads = run.config.threads;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(move |i| format!("rsa-run-{i}"))
+        .build()
+        .map_err(|e| PluginError::build("the run's thread pool", e))?;
+    pool.install(|| {
+        let mut exp = Experiment::build(&run.config, registry, Some(&run.dir), false)?;
+        exp.trainer.run(&mut ()).map_err(|e| PluginError::build(format!("run {}", run.dir.display()), e))
+    })
+}
+
+/// Runs every planned run with `plan.jobs` in parallel; `on_done` is called as each finishes.
+/// A failed run does not stop the others; its error is in its [`RunOutcome`].
+pub fn run_plan(
+    plan: &ComparePlan,
+    registry: &Registry,
+    on_done: &(dyn Fn(&RunOutcome, usize, usize) + Sync),
+) -> Vec<RunOutcome> {
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let outcomes: Mutex<Vec<(usize, RunOutcome)>> = Mutex::new(Vec::with_capacity(plan.runs.len()));
+    std::thread::scope(|scope| {
+        for _ in 0..plan.jobs {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(run) = plan.runs.get(i) else { break };
+                    let result = run_one(run, registry).map_err(|e| e.to_string());
+                    let outcome = RunOutcome {
+                        algorithm: run.algorithm.clone(),
+                        seed: run.seed,
+                        dir: run.dir.clone(),
+                        result,
+                    };
+                    let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    on_done(&outcome, n, plan.runs.len());
+                    if let Ok(mut v) = outcomes.lock() {
+                        v.push((i, outcome));
+                    }
+                }
+            });
+        }
+    });
+    let mut v = outcomes.into_inner().unwrap_or_else(|p| p.into_inner());
+    v.sort_by_key(|(i, _)| *i);
+    v.into_iter().map(|(_, o)| o).collect()
+}

@@ -1,0 +1,100 @@
+//! `rsa compare`: runs algorithms x seeds in parallel and writes `summary.csv`, `summary.md` and
+//! `summary.png` (Fig. 4 style) beside the run directories.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use rsa::plugins::Registry;
+use rsa::plugins::compare::{CompareConfig, RunOutcome, aggregate_dir, run_plan};
+
+use super::CliError;
+
+/// Arguments of `rsa compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Compare config: a base experiment plus `[compare] algorithms = [...], seeds = [...]`.
+    #[arg(long, short, required_unless_present = "aggregate")]
+    pub config: Option<PathBuf>,
+    /// Output directory (default: runs/compare_<task>); runs go to <out>/<algorithm>/seed_<n>.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a value of the base experiment or of `[compare]`: `--set train.steps=1000`,
+    /// `--set compare.seeds=[0,1]` (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Parallel runs (default: `compare.jobs`, else the number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Only re-aggregate an existing compare directory (no training).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "out"])]
+    pub aggregate: Option<PathBuf>,
+    /// Title of the figure (default: the task name).
+    #[arg(long)]
+    pub title: Option<String>,
+}
+
+/// Runs `rsa compare`.
+pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> {
+    if let Some(dir) = &args.aggregate {
+        let title = args.title.clone().unwrap_or_else(|| dir.display().to_string());
+        return write_aggregate(dir, &[], &title);
+    }
+    let Some(path) = &args.config else { return Ok(()) };
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
+    let mut set = args.set.clone();
+    if let Some(j) = args.jobs {
+        set.push(format!("compare.jobs={j}"));
+    }
+    let cfg = CompareConfig::parse(&text, &set)?;
+    let task = cfg.base.get("task").and_then(|t| t.get("kind")).and_then(|k| k.as_str()).unwrap_or("task");
+    let task = task.to_string();
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("compare_{task}")));
+    let plan = cfg.plan(registry, &out)?;
+    std::fs::create_dir_all(&out).map_err(|e| CliError::io(&out, e))?;
+    let p = out.join("compare.toml");
+    std::fs::write(&p, &text).map_err(|e| CliError::io(&p, e))?;
+    eprintln!(
+        "rsa compare: {} runs ({} algorithms x {} seeds), {} in parallel, into {}",
+        plan.runs.len(),
+        plan.algorithms.len(),
+        cfg.compare.seeds.len(),
+        plan.jobs,
+        out.display()
+    );
+    let report = |o: &RunOutcome, n: usize, total: usize| match &o.result {
+        Ok(s) => eprintln!(
+            "[{n}/{total}] {} seed {}: success {:.1}%, manual resets {}, {:.0} s",
+            o.algorithm,
+            o.seed,
+            100.0 * s.final_success_rate,
+            s.manual_resets,
+            s.wall_time_s
+        ),
+        Err(e) => eprintln!("[{n}/{total}] {} seed {}: FAILED: {e}", o.algorithm, o.seed),
+    };
+    let outcomes = run_plan(&plan, registry, &report);
+    let title = args.title.clone().unwrap_or(task);
+    write_aggregate(&out, &plan.algorithms, &title)?;
+    let failed: Vec<String> = outcomes
+        .iter()
+        .filter_map(|o| o.result.as_ref().err().map(|e| format!("{} seed {}: {e}", o.algorithm, o.seed)))
+        .collect();
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(CliError::Failed(format!("{} of {} runs failed:\n  {}", failed.len(), outcomes.len(), failed.join("\n  "))))
+    }
+}
+
+fn write_aggregate(out: &Path, algorithms: &[String], title: &str) -> Result<(), CliError> {
+    let summary = aggregate_dir(out, algorithms)?;
+    summary.write(out)?;
+    let png = out.join("summary.png");
+    match crate::plot::compare_figure(&summary, title, &png) {
+        Ok(()) => eprintln!("wrote {}", png.display()),
+        Err(e) => eprintln!("warning: no figure: {e}"),
+    }
+    print!("{}", summary.to_markdown());
+    eprintln!("wrote {} and {}", out.join("summary.csv").display(), out.join("summary.md").display());
+    Ok(())
+}

@@ -1,0 +1,6 @@
+//! Plots (plotters, PNG): the Fig. 4-style comparison of success rate and manual resets.
+
+mod compare_figure;
+mod font;
+
+pub use compare_figure::{PlotError, compare_figure};
