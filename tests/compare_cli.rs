@@ -50,7 +50,8 @@ fn compare_writes_runs_and_aggregates() {
     assert!(o.status.success(), "{stderr}");
     for a in ["lnt-mg", "r3l-mg"] {
         for s in [3, 4] {
-            let m = std::fs::read_to_string(out.join(a).join(format!("seed_{s}")).join("metrics.csv")).unwrap();
+            let m =
+                std::fs::read_to_string(out.join(a).join(format!("seed_{s}")).join("metrics.csv")).unwrap();
             assert_eq!(m.lines().count(), 1 + 4, "header + 4 evaluations");
         }
     }
@@ -68,7 +69,8 @@ fn compare_writes_runs_and_aggregates() {
         Err(_) => assert!(stderr.contains("no figure"), "{stderr}"),
     }
     // Re-aggregation alone reproduces the same table.
-    let o2 = Command::new(env!("CARGO_BIN_EXE_rsa")).args(["compare", "--aggregate"]).arg(&out).output().unwrap();
+    let o2 =
+        Command::new(env!("CARGO_BIN_EXE_rsa")).args(["compare", "--aggregate"]).arg(&out).output().unwrap();
     assert!(o2.status.success());
     assert_eq!(String::from_utf8_lossy(&o2.stdout), stdout);
     let _ = std::fs::remove_dir_all(&dir);

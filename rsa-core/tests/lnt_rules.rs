@@ -6,8 +6,8 @@ use rsa_core::builtin::UniformPolicyConfig;
 use rsa_core::testing::{PointRoomConfig, PointRoomFactory};
 use rsa_core::trainer::{Evaluator, EvaluatorConfig, Supervisor, SupervisorConfig, Trainer, TrainerConfig};
 use rsa_core::{
-    ActMode, Agent, AgentEvent, Checkpoint, Env, EnvFactory, Feedback, Learner, ModelError, Observation, Phase,
-    Policy, ResetCause, Stats, StepRecord, TaskInfo, TransitionBatch, stream,
+    ActMode, Agent, AgentEvent, Checkpoint, Env, EnvFactory, Feedback, Learner, ModelError, Observation,
+    Phase, Policy, ResetCause, Stats, StepRecord, TaskInfo, TransitionBatch, stream,
 };
 
 /// A scripted learner: heads for its goal at full speed (`seek`) or stands still, and reports
@@ -98,7 +98,8 @@ fn drive(agent: &mut dyn Agent, env: &mut dyn Env, steps: usize) -> Vec<(Vec<f32
 fn forward_action_is_aborted_when_reset_value_falls_below_q_min() {
     let mut env = room();
     let t = task(env.as_ref());
-    let parts = LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
+    let parts =
+        LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
     let mut agent = Lnt::new(cfg(), t, parts, 1).unwrap();
     agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
     let log = drive(&mut agent, env.as_mut(), 5);
@@ -123,11 +124,13 @@ fn forward_action_is_aborted_when_reset_value_falls_below_q_min() {
 fn no_abort_during_q_warmup() {
     let mut env = room();
     let t = task(env.as_ref());
-    let parts = LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
+    let parts =
+        LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
     let mut agent = Lnt::new(LntConfig { q_warmup: 1000, ..cfg() }, t, parts, 1).unwrap();
     agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
     let log = drive(&mut agent, env.as_mut(), 8);
-    assert!(log.iter().all(|(_, p, _)| *p == Phase::Forward));
+    assert!(log.iter().any(|(s, p, _)| s[0] > 0.7 && *p == Phase::Forward), "forward acted where Q < q_min");
+    assert!(log.iter().all(|(_, _, fb)| !fb.events.iter().any(|e| matches!(e, AgentEvent::Abort { .. }))));
     assert_eq!(agent.aborts(), 0);
 }
 
@@ -138,7 +141,8 @@ fn n_failed_reset_attempts_ask_for_a_manual_reset() {
     env.set_state(&[0.1, 0.1]).unwrap(); // far from the nominal start (0.5, 0.5)
     let cfg = LntConfig { t_forward: 3, t_reset: 5, max_reset_attempts: 3, q_warmup: u64::MAX, ..cfg() };
     // A reset policy that never moves cannot return: every attempt fails.
-    let parts = LntParts { forward: Box::new(Scripted { seek: false }), reset: Box::new(Scripted { seek: false }) };
+    let parts =
+        LntParts { forward: Box::new(Scripted { seek: false }), reset: Box::new(Scripted { seek: false }) };
     let mut agent = Lnt::new(cfg, t, parts, 1).unwrap();
     agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
     let log = drive(&mut agent, env.as_mut(), 18);
@@ -163,7 +167,8 @@ fn a_reset_that_returns_starts_the_next_forward_episode() {
     let mut env = room();
     let t = task(env.as_ref());
     let cfg = LntConfig { t_forward: 3, t_reset: 20, max_reset_attempts: 1, q_warmup: u64::MAX, ..cfg() };
-    let parts = LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
+    let parts =
+        LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
     let mut agent = Lnt::new(cfg, t, parts, 1).unwrap();
     agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
     let log = drive(&mut agent, env.as_mut(), 12);
@@ -183,7 +188,8 @@ fn a_reset_that_returns_starts_the_next_forward_episode() {
 fn reset_reward_is_zero_at_the_start_and_bounded_elsewhere() {
     let env = room();
     let t = task(env.as_ref());
-    let parts = LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
+    let parts =
+        LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
     let agent = Lnt::new(LntConfig { reset_reward_scale: 2.0, ..cfg() }, t, parts, 1).unwrap();
     assert_eq!(agent.reset_target(), &[0.5, 0.5]);
     assert_eq!(agent.reset_reward(&[0.52, 0.5]), (0.0, true));
@@ -197,7 +203,8 @@ fn reset_reward_is_zero_at_the_start_and_bounded_elsewhere() {
 fn invalid_config_names_the_field() {
     let env = room();
     let t = task(env.as_ref());
-    let parts = || LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
+    let parts =
+        || LntParts { forward: Box::new(Scripted { seek: true }), reset: Box::new(Scripted { seek: true }) };
     let err = Lnt::new(LntConfig { max_reset_attempts: 0, ..cfg() }, t.clone(), parts(), 1).err().unwrap();
     assert!(err.to_string().contains("algorithm.max_reset_attempts"), "{err}");
     let bad_goal = LntConfig { goals: GoalSchedule::Single { goal: vec![1.0, 2.0, 3.0] }, ..cfg() };

@@ -6,7 +6,9 @@ use rsa_core::algorithms::r3l::{EPISODES_RULE, R3l, R3lConfig, R3lParts};
 use rsa_core::builtin::{CountExplorerConfig, UniformPolicyConfig};
 use rsa_core::testing::{PointRoomConfig, PointRoomFactory};
 use rsa_core::trainer::{Evaluator, EvaluatorConfig, Supervisor, SupervisorConfig, Trainer, TrainerConfig};
-use rsa_core::{Agent, AgentEvent, Env, EnvFactory, Feedback, Phase, ResetCause, StepRecord, TaskInfo, stream};
+use rsa_core::{
+    Agent, AgentEvent, Env, EnvFactory, Feedback, Phase, ResetCause, StepRecord, TaskInfo, stream,
+};
 
 fn room(traps: bool) -> PointRoomFactory {
     let c = if traps { PointRoomConfig::with_corner_trap() } else { PointRoomConfig::default() };
@@ -26,7 +28,12 @@ fn agent(cfg: R3lConfig, env: &dyn Env) -> R3l {
 
 fn cfg(t_forward: u64, t_perturb: u64) -> R3lConfig {
     // An unreachable goal (outside the room), so forward episodes always run to T_forward.
-    R3lConfig { t_forward, t_perturb, goals: GoalSchedule::Single { goal: vec![5.0, 5.0] }, ..R3lConfig::default() }
+    R3lConfig {
+        t_forward,
+        t_perturb,
+        goals: GoalSchedule::Single { goal: vec![5.0, 5.0] },
+        ..R3lConfig::default()
+    }
 }
 
 /// The phase that acted at each step, and each step's feedback.
@@ -40,7 +47,11 @@ fn drive(agent: &mut dyn Agent, env: &mut dyn Env, steps: usize) -> (Vec<Phase>,
         phases.push(agent.phase());
         env.step(&a).unwrap();
         let next = env.observe();
-        fbs.push(agent.observe(StepRecord { obs: &obs, action: &a, next_obs: &next, env_step: t as u64 + 1 }).unwrap());
+        fbs.push(
+            agent
+                .observe(StepRecord { obs: &obs, action: &a, next_obs: &next, env_step: t as u64 + 1 })
+                .unwrap(),
+        );
     }
     (phases, fbs)
 }
@@ -74,7 +85,8 @@ fn several_forward_episodes_per_perturbation() {
     let expected: Vec<Phase> =
         (0..20).map(|t| if t % 10 < 8 { Phase::Forward } else { Phase::Perturb }).collect();
     assert_eq!(phases, expected);
-    let goals = fbs.iter().flat_map(|f| &f.events).filter(|e| matches!(e, AgentEvent::GoalSelected { .. })).count();
+    let goals =
+        fbs.iter().flat_map(|f| &f.events).filter(|e| matches!(e, AgentEvent::GoalSelected { .. })).count();
     assert_eq!(goals, 5, "the initial goal and one per later forward episode");
 }
 
@@ -84,7 +96,8 @@ fn the_episodes_rule_asks_for_a_manual_reset() {
     let mut env = f.make(0).unwrap();
     let mut r3l = agent(R3lConfig { manual_reset_every: 2, ..cfg(5, 5) }, env.as_ref());
     let (_, fbs) = drive(&mut r3l, env.as_mut(), 15);
-    let at: Vec<usize> = fbs.iter().enumerate().filter(|(_, f)| f.request_reset.is_some()).map(|(i, _)| i).collect();
+    let at: Vec<usize> =
+        fbs.iter().enumerate().filter(|(_, f)| f.request_reset.is_some()).map(|(i, _)| i).collect();
     assert_eq!(at, vec![14], "after 2 forward episodes and one perturbation");
     assert_eq!(fbs[14].request_reset.as_deref(), Some(EPISODES_RULE));
 }
@@ -94,7 +107,10 @@ fn single_goal_stays_and_buffer_goals_vary() {
     let f = room(false);
     let goals_of = |schedule: GoalSchedule| {
         let mut env = f.make(0).unwrap();
-        let mut r3l = agent(R3lConfig { goals: schedule, t_forward: 5, t_perturb: 5, ..R3lConfig::default() }, env.as_ref());
+        let mut r3l = agent(
+            R3lConfig { goals: schedule, t_forward: 5, t_perturb: 5, ..R3lConfig::default() },
+            env.as_ref(),
+        );
         let (_, fbs) = drive(&mut r3l, env.as_mut(), 200);
         let v: Vec<(Vec<f32>, String)> = fbs
             .iter()
@@ -132,7 +148,10 @@ fn smoke_training_on_the_trap_room_with_save_load() {
     assert!(s.manual_resets > 0, "random actions fall into the trap and R3L cannot tell");
     assert!(s.resets_by_cause.iter().all(|(c, _)| c == "irreversible"), "{:?}", s.resets_by_cause);
     let bytes = tr.agent_mut().save_state().unwrap();
-    let mut fresh = agent(R3lConfig { t_forward: 20, t_perturb: 20, ..R3lConfig::multi_goal() }, f.make(0).unwrap().as_ref());
+    let mut fresh = agent(
+        R3lConfig { t_forward: 20, t_perturb: 20, ..R3lConfig::multi_goal() },
+        f.make(0).unwrap().as_ref(),
+    );
     fresh.load_state(&bytes).unwrap();
     assert_eq!(fresh.save_state().unwrap(), bytes);
 }

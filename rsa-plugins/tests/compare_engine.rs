@@ -50,7 +50,11 @@ fn two_algorithms_by_two_seeds_give_the_aggregate_shapes() {
     assert_eq!(plan.runs[2].config.algorithm.kind, "r3l");
     assert_eq!(plan.runs[0].config.algorithm.params["t_reset"].as_integer(), Some(20));
     let outcomes = run_plan(&plan, &reg, &|_, _, _| {});
-    assert!(outcomes.iter().all(|o| o.result.is_ok()), "{:?}", outcomes.iter().map(|o| &o.result).collect::<Vec<_>>());
+    assert!(
+        outcomes.iter().all(|o| o.result.is_ok()),
+        "{:?}",
+        outcomes.iter().map(|o| &o.result).collect::<Vec<_>>()
+    );
     for r in &plan.runs {
         assert!(r.dir.join("metrics.csv").is_file() && r.dir.join("config.toml").is_file());
     }
@@ -79,7 +83,8 @@ fn two_algorithms_by_two_seeds_give_the_aggregate_shapes() {
 fn compare_config_errors_name_the_field() {
     let err = |text: &str, sets: &[&str]| {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        let r = CompareConfig::parse(text, &sets).and_then(|c| c.plan(&Registry::with_builtins(), &tmp("err")));
+        let r =
+            CompareConfig::parse(text, &sets).and_then(|c| c.plan(&Registry::with_builtins(), &tmp("err")));
         r.err().map(|e| e.to_string()).unwrap_or_default()
     };
     assert!(err("[task]\nkind = \"toy-room\"\n", &[]).contains("[compare]"));

@@ -82,7 +82,12 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
     if failed.is_empty() {
         Ok(())
     } else {
-        Err(CliError::Failed(format!("{} of {} runs failed:\n  {}", failed.len(), outcomes.len(), failed.join("\n  "))))
+        Err(CliError::Failed(format!(
+            "{} of {} runs failed:\n  {}",
+            failed.len(),
+            outcomes.len(),
+            failed.join("\n  ")
+        )))
     }
 }
 

@@ -38,7 +38,10 @@ const COLOURS: [RGBColor; 8] = [
 /// Writes the figure of `summary` to `path` (PNG, 1200 x 900) under `title`.
 pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Result<(), PlotError> {
     ensure_font().map_err(PlotError::NoFont)?;
-    let err = |e: &dyn std::fmt::Display| PlotError::Draw { path: path.display().to_string(), detail: e.to_string() };
+    let err = |e: &dyn std::fmt::Display| PlotError::Draw {
+        path: path.display().to_string(),
+        detail: e.to_string(),
+    };
     let root = BitMapBackend::new(path, (1200, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root.titled(title, ("sans-serif", 26)).map_err(|e| err(&e))?;

@@ -28,7 +28,10 @@ pub fn ensure_font() -> Result<String, String> {
                     return Ok(path.to_string());
                 }
             }
-            Err(format!("no usable TTF font (tried RSA_FONT and {}); set RSA_FONT=/path/to/font.ttf", CANDIDATES.join(", ")))
+            Err(format!(
+                "no usable TTF font (tried RSA_FONT and {}); set RSA_FONT=/path/to/font.ttf",
+                CANDIDATES.join(", ")
+            ))
         })
         .clone()
 }

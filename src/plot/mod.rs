@@ -3,4 +3,4 @@
 mod compare_figure;
 mod font;
 
-pub use compare_figure::{PlotError, compare_figure};
+pub use compare_figure::compare_figure;

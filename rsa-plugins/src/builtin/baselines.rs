@@ -53,7 +53,8 @@ impl PluginConfig for R3lMg {
 
 fn build_lnt(cfg: LntConfig, ctx: &BuildContext<'_>, name: &str) -> Result<Box<dyn Agent>, PluginError> {
     let by = format!("algorithm {name}");
-    let parts = LntParts { forward: ctx.learner("forward_policy", &by)?, reset: ctx.learner("reset_policy", &by)? };
+    let parts =
+        LntParts { forward: ctx.learner("forward_policy", &by)?, reset: ctx.learner("reset_policy", &by)? };
     Ok(Box::new(Lnt::new(cfg, ctx.task.clone(), parts, ctx.seed).map_err(core_to_plugin)?))
 }
 

@@ -84,18 +84,18 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
 /// The run directories `out/<algorithm>/seed_*` holding a `metrics.csv`, sorted.
 fn run_dirs(out: &Path, algorithm: &str) -> Result<Vec<PathBuf>, PluginError> {
     let dir = out.join(algorithm);
-    let rd = std::fs::read_dir(&dir).map_err(|e| PluginError::build(format!("reading {}", dir.display()), e))?;
-    let mut v: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("metrics.csv").is_file())
-        .collect();
+    let rd =
+        std::fs::read_dir(&dir).map_err(|e| PluginError::build(format!("reading {}", dir.display()), e))?;
+    let mut v: Vec<PathBuf> =
+        rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.join("metrics.csv").is_file()).collect();
     v.sort();
     Ok(v)
 }
 
 /// Algorithms under `out`: subdirectories holding at least one run, sorted by name.
 fn discover(out: &Path) -> Result<Vec<String>, PluginError> {
-    let rd = std::fs::read_dir(out).map_err(|e| PluginError::build(format!("reading {}", out.display()), e))?;
+    let rd =
+        std::fs::read_dir(out).map_err(|e| PluginError::build(format!("reading {}", out.display()), e))?;
     let mut v: Vec<String> = rd
         .filter_map(|e| e.ok())
         .filter(|e| e.path().is_dir())
@@ -124,7 +124,8 @@ pub fn aggregate_dir(out: &Path, algorithms: &[String]) -> Result<CompareSummary
         steps.sort_unstable();
         steps.dedup();
         for &s in &steps {
-            let at: Vec<&MetricsRow> = runs.iter().filter_map(|r| r.iter().find(|m| m.env_step == s)).collect();
+            let at: Vec<&MetricsRow> =
+                runs.iter().filter_map(|r| r.iter().find(|m| m.env_step == s)).collect();
             let col = |f: fn(&MetricsRow) -> f64| at.iter().map(|m| f(m)).collect::<Vec<f64>>();
             let (success_mean, success_std) = mean_std(&col(|m| m.success_rate));
             let (resets_mean, resets_std) = mean_std(&col(|m| m.manual_resets as f64));
@@ -144,10 +145,8 @@ pub fn aggregate_dir(out: &Path, algorithms: &[String]) -> Result<CompareSummary
             });
         }
         let last: Vec<&MetricsRow> = runs.iter().filter_map(|r| r.last()).collect();
-        let per_run_mean: Vec<f64> = runs
-            .iter()
-            .map(|r| r.iter().map(|m| m.success_rate).sum::<f64>() / r.len() as f64)
-            .collect();
+        let per_run_mean: Vec<f64> =
+            runs.iter().map(|r| r.iter().map(|m| m.success_rate).sum::<f64>() / r.len() as f64).collect();
         finals.push(AlgorithmSummary {
             algorithm: a.clone(),
             runs: runs.len(),
@@ -216,7 +215,8 @@ impl CompareSummary {
     pub fn write(&self, out: &Path) -> Result<(), PluginError> {
         for (name, text) in [("summary.csv", self.to_csv()), ("summary.md", self.to_markdown())] {
             let p = out.join(name);
-            std::fs::write(&p, text).map_err(|e| PluginError::build(format!("writing {}", p.display()), e))?;
+            std::fs::write(&p, text)
+                .map_err(|e| PluginError::build(format!("writing {}", p.display()), e))?;
         }
         Ok(())
     }

@@ -158,6 +158,10 @@ impl CompareConfig {
         }
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let jobs = if self.compare.jobs == 0 { cores } else { self.compare.jobs };
-        Ok(ComparePlan { jobs: jobs.min(runs.len()).max(1), runs, algorithms: self.compare.algorithms.clone() })
+        Ok(ComparePlan {
+            jobs: jobs.min(runs.len()).max(1),
+            runs,
+            algorithms: self.compare.algorithms.clone(),
+        })
     }
 }
