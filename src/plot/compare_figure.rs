@@ -24,6 +24,9 @@ pub enum PlotError {
     },
 }
 
+/// Which value of a row a panel shows: `(mean, std)`.
+type Column = fn(&SummaryRow) -> (f64, f64);
+
 const COLOURS: [RGBColor; 8] = [
     RGBColor(214, 39, 40),
     RGBColor(31, 119, 180),
@@ -48,7 +51,7 @@ pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Res
     let (top, bottom) = root.split_vertically(440);
     let x_max = summary.rows.iter().map(|r| r.env_step).max().unwrap_or(1).max(1) as f64;
     let r_max = summary.rows.iter().map(|r| r.resets_mean + r.resets_std).fold(1.0, f64::max) * 1.05;
-    let panels: [(&DrawingArea<_, _>, &str, f64, fn(&SummaryRow) -> (f64, f64)); 2] = [
+    let panels: [(&DrawingArea<_, _>, &str, f64, Column); 2] = [
         (&top, "success rate", 1.0, |r| (r.success_mean, r.success_std)),
         (&bottom, "manual resets", r_max, |r| (r.resets_mean, r.resets_std)),
     ];

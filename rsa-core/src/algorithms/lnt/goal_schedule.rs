@@ -109,7 +109,7 @@ impl GoalSource {
         let how = match self.schedule {
             GoalSchedule::Single { .. } => "single",
             GoalSchedule::Buffer { period, .. } => {
-                let due = self.episodes % period == 0;
+                let due = self.episodes.is_multiple_of(period);
                 self.episodes += 1;
                 if !due {
                     "keep"
