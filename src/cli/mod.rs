@@ -2,6 +2,7 @@
 //! naming the field and the allowed values, with exit code 2.
 
 mod bench;
+mod compare;
 mod error;
 mod listing;
 mod progress_bar;
@@ -37,6 +38,8 @@ enum Command {
     /// Benchmarks: env, linear models, learner.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
+    /// Run algorithms x seeds in parallel; write summary.csv, summary.md and a Fig. 4-style PNG.
+    Compare(compare::CompareArgs),
 }
 
 /// Where the config comes from, shared by `train` and `config`.
@@ -86,5 +89,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Tasks => listing::tasks(&registry),
         Command::Render(a) => render::render(&registry, &a),
         Command::Bench(c) => bench::bench(&registry, &c),
+        Command::Compare(a) => compare::compare(&registry, &a),
     }
 }
