@@ -41,4 +41,27 @@ impl Activation {
             Activation::Identity => dy,
         }
     }
+
+    /// Applies the activation in place (host buffers).
+    pub(crate) fn forward_host(self, z: &mut [f32]) {
+        match self {
+            Activation::Relu => z.iter_mut().for_each(|v| *v = v.max(0.0)),
+            Activation::Tanh => z.iter_mut().for_each(|v| *v = v.tanh()),
+            Activation::Identity => {}
+        }
+    }
+
+    /// Turns the upstream gradient `dz` into the gradient w.r.t. the activation's input, in place,
+    /// given the activation's output `y` (host buffers).
+    #[track_caller]
+    pub(crate) fn backward_host(self, y: &[f32], dz: &mut [f32]) {
+        assert_eq!(y.len(), dz.len(), "activation: output and gradient lengths differ");
+        match self {
+            Activation::Relu => {
+                dz.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 });
+            }
+            Activation::Tanh => dz.iter_mut().zip(y).for_each(|(d, &y)| *d *= 1.0 - y * y),
+            Activation::Identity => {}
+        }
+    }
 }

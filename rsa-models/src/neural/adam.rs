@@ -29,32 +29,71 @@ pub(crate) struct AdamState {
 impl Adam {
     /// Zero moments shaped like `params`, betas (0.9, 0.999), eps 1e-8.
     pub(crate) fn new(lr: f32, params: &[T3]) -> Self {
-        let zeros: Vec<Vec<f32>> = params.iter().map(|p| vec![0.0; p.dims().iter().product()]).collect();
+        Self::with_sizes(lr, params.iter().map(|p| p.dims().iter().product()))
+    }
+
+    /// Zero moments for host parameter vectors (see [`Adam::new`]).
+    pub(crate) fn new_host(lr: f32, params: &[Vec<f32>]) -> Self {
+        Self::with_sizes(lr, params.iter().map(Vec::len))
+    }
+
+    fn with_sizes(lr: f32, sizes: impl Iterator<Item = usize>) -> Self {
+        let zeros: Vec<Vec<f32>> = sizes.map(|n| vec![0.0; n]).collect();
         Self { lr, beta1: 0.9, beta2: 0.999, eps: 1e-8, t: 0, m: zeros.clone(), v: zeros }
+    }
+
+    /// Advances the step count; returns `(step, eps_hat)` of this step's update
+    /// `p -= step * m / (sqrt(v) + eps_hat)` (PyTorch's bias correction folded in).
+    fn tick(&mut self) -> (f32, f32) {
+        self.t += 1;
+        let t = self.t as i32;
+        let bc1 = 1.0 - self.beta1.powi(t);
+        let bc2 = 1.0 - self.beta2.powi(t);
+        (self.lr * bc2.sqrt() / bc1, self.eps * bc2.sqrt())
+    }
+
+    /// The fused pass over one parameter: moments, then parameter.
+    fn apply(
+        b: (f32, f32),
+        (step, eps_hat): (f32, f32),
+        p: &mut [f32],
+        g: &[f32],
+        m: &mut [f32],
+        v: &mut [f32],
+    ) {
+        let (b1, b2) = b;
+        for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+            *m = b1 * *m + (1.0 - b1) * g;
+            *v = b2 * *v + (1.0 - b2) * g * g;
+            *p -= step * *m / (v.sqrt() + eps_hat);
+        }
+    }
+
+    /// One step on host parameter vectors, in place (see [`Adam::step`]).
+    #[track_caller]
+    pub(crate) fn step_host(&mut self, params: &mut [Vec<f32>], grads: &[Vec<f32>]) {
+        assert_eq!(params.len(), grads.len(), "adam: one gradient per parameter");
+        assert_eq!(params.len(), self.m.len(), "adam: parameter count differs from the moments");
+        let s = self.tick();
+        let b = (self.beta1, self.beta2);
+        for (i, (p, g)) in params.iter_mut().zip(grads).enumerate() {
+            assert_eq!(p.len(), g.len(), "adam: gradient shape differs from its parameter");
+            Self::apply(b, s, p, g, &mut self.m[i], &mut self.v[i]);
+        }
     }
 
     /// One step `params -= lr * m_hat / (sqrt(v_hat) + eps)` (PyTorch's bias correction).
     #[track_caller]
     pub(crate) fn step(&mut self, params: &mut [T3], grads: Vec<T3>) {
         assert_eq!(params.len(), grads.len(), "adam: one gradient per parameter");
-        self.t += 1;
-        let t = self.t as i32;
-        let bc1 = 1.0 - self.beta1.powi(t);
-        let bc2 = 1.0 - self.beta2.powi(t);
-        let step = self.lr * bc2.sqrt() / bc1;
-        let eps_hat = self.eps * bc2.sqrt();
-        let (b1, b2) = (self.beta1, self.beta2);
+        let s = self.tick();
+        let b = (self.beta1, self.beta2);
         for (i, g) in grads.into_iter().enumerate() {
             let shape = params[i].dims();
             let g = g.into_data();
             let Ok(g) = g.as_slice::<f32>() else { continue };
             let mut p = backend::to_vec(&params[i]);
-            let (m, v) = (&mut self.m[i], &mut self.v[i]);
-            for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
-                *m = b1 * *m + (1.0 - b1) * g;
-                *v = b2 * *v + (1.0 - b2) * g * g;
-                *p -= step * *m / (v.sqrt() + eps_hat);
-            }
+            Self::apply(b, s, &mut p, g, &mut self.m[i], &mut self.v[i]);
             params[i] = backend::tensor_from_vec(p, shape);
         }
     }

@@ -37,11 +37,6 @@ pub(crate) fn tensor_from_vec(values: Vec<f32>, shape: [usize; 3]) -> T3 {
     Tensor::from_data(TensorData::new(values, shape), &device())
 }
 
-/// A zero tensor.
-pub(crate) fn zeros(shape: [usize; 3]) -> T3 {
-    Tensor::zeros(shape, &device())
-}
-
 /// The values of a tensor, row-major.
 pub(crate) fn to_vec(t: &T3) -> Vec<f32> {
     t.to_data().try_to_vec::<f32>().unwrap_or_default()
@@ -91,6 +86,12 @@ impl Threads {
     /// The configured thread count (`0` = global pool).
     pub fn count(&self) -> usize {
         self.n
+    }
+
+    /// The faer parallelism of this budget: sequential for one thread, else rayon inside
+    /// [`Threads::run`] (`0` = the current pool's size).
+    pub(crate) fn par(&self) -> faer::Par {
+        if self.n == 1 { faer::Par::Seq } else { faer::Par::rayon(self.n) }
     }
 
     /// Runs `f` with this thread budget.

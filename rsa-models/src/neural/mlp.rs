@@ -76,13 +76,29 @@ impl MlpConfig {
         out_scale: f32,
         rng: &mut Rng,
     ) -> Mlp {
+        let drawn = self.draw(input, output, ensemble, out_scale, rng);
+        let params =
+            drawn.values.into_iter().zip(drawn.shapes).map(|(v, s)| backend::tensor_from_vec(v, s)).collect();
+        Mlp { params, layers: drawn.layers, activation: self.activation }
+    }
+
+    /// Draws the initial parameters of `ensemble` networks `input -> hidden.. -> output` (the
+    /// burn [`Mlp`] and the host [`super::host_mlp::HostMlp`] start from the same draws).
+    pub(crate) fn draw(
+        &self,
+        input: usize,
+        output: usize,
+        ensemble: usize,
+        out_scale: f32,
+        rng: &mut Rng,
+    ) -> DrawnParams {
         assert!(input > 0 && output > 0 && ensemble > 0, "mlp: sizes must be positive");
         let mut widths = vec![input];
         widths.extend_from_slice(&self.hidden);
         widths.push(output);
         let n_layers = widths.len() - 1;
-        let mut layers = Vec::with_capacity(n_layers);
-        let mut params = Vec::new();
+        let mut drawn =
+            DrawnParams { values: Vec::new(), shapes: Vec::new(), layers: Vec::with_capacity(n_layers) };
         for l in 0..n_layers {
             let (i, o) = (widths[l], widths[l + 1]);
             let last = l + 1 == n_layers;
@@ -92,25 +108,41 @@ impl MlpConfig {
             for v in w.iter_mut().chain(b.iter_mut()) {
                 *v = bound * (2.0 * rng.random::<f32>() - 1.0);
             }
-            params.push(backend::tensor_from_vec(w, [ensemble, i, o]));
-            params.push(backend::tensor_from_vec(b, [ensemble, 1, o]));
+            drawn.values.push(w);
+            drawn.shapes.push([ensemble, i, o]);
+            drawn.values.push(b);
+            drawn.shapes.push([ensemble, 1, o]);
             let ln = self.layer_norm && !last;
             if ln {
-                params.push(backend::tensor_from_vec(vec![1.0; ensemble * o], [ensemble, 1, o]));
-                params.push(backend::zeros([ensemble, 1, o]));
+                drawn.values.push(vec![1.0; ensemble * o]);
+                drawn.shapes.push([ensemble, 1, o]);
+                drawn.values.push(vec![0.0; ensemble * o]);
+                drawn.shapes.push([ensemble, 1, o]);
             }
-            layers.push(LayerShape { input: i, output: o, layer_norm: ln, hidden: !last });
+            drawn.layers.push(LayerShape { input: i, output: o, layer_norm: ln, hidden: !last });
         }
-        Mlp { params, layers, activation: self.activation }
+        drawn
     }
 }
 
+/// Freshly drawn parameters: values and shapes in parameter order, and the layer shapes.
+pub(crate) struct DrawnParams {
+    pub(crate) values: Vec<Vec<f32>>,
+    pub(crate) shapes: Vec<[usize; 3]>,
+    pub(crate) layers: Vec<LayerShape>,
+}
+
+/// One linear layer of an MLP and what follows it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct LayerShape {
-    input: usize,
-    output: usize,
-    layer_norm: bool,
-    hidden: bool,
+pub(crate) struct LayerShape {
+    /// Input width.
+    pub(crate) input: usize,
+    /// Output width.
+    pub(crate) output: usize,
+    /// Layer norm (gain and bias parameters) before the activation.
+    pub(crate) layer_norm: bool,
+    /// A hidden layer (activation applied); false for the output layer.
+    pub(crate) hidden: bool,
 }
 
 /// What a forward pass keeps for the backward pass.
@@ -130,7 +162,8 @@ pub(crate) struct Mlp {
     activation: Activation,
 }
 
-const LN_EPS: f32 = 1e-5;
+/// Variance offset of the layer norms.
+pub(crate) const LN_EPS: f32 = 1e-5;
 
 impl Mlp {
     /// The parameter tensors, in a fixed order.
@@ -141,11 +174,6 @@ impl Mlp {
     /// Mutable parameter tensors (optimiser steps, Polyak averaging).
     pub(crate) fn params_mut(&mut self) -> &mut [T3] {
         &mut self.params
-    }
-
-    /// Multiply-adds of one forward pass per row and network (for FLOP accounting).
-    pub(crate) fn macs_per_row(&self) -> usize {
-        self.layers.iter().map(|l| l.input * l.output).sum()
     }
 
     /// Forward pass; with `keep`, also what [`Mlp::backward`] needs.
@@ -286,118 +314,12 @@ impl Mlp {
         }
         Ok(())
     }
-
-    /// A host copy for allocation-free small-batch inference (ensemble member `k`).
-    pub(crate) fn host(&self, k: usize) -> HostMlp {
-        let mut h = HostMlp { layers: Vec::new(), activation: self.activation, scratch: Vec::new() };
-        h.refresh(self, k);
-        h
-    }
 }
 
 /// The parameters of an [`Mlp`] as plain vectors, in parameter order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct MlpState {
     pub(crate) values: Vec<Vec<f32>>,
-}
-
-#[derive(Debug, Clone)]
-struct HostLayer {
-    input: usize,
-    output: usize,
-    w: Vec<f32>,
-    b: Vec<f32>,
-    /// `(gain, bias)` of a layer norm.
-    ln: Option<(Vec<f32>, Vec<f32>)>,
-    hidden: bool,
-}
-
-/// A host-memory copy of one network for the act path: row-by-row inference into reused scratch
-/// buffers, no tensor and no allocation per call.
-#[derive(Debug, Clone)]
-pub(crate) struct HostMlp {
-    layers: Vec<HostLayer>,
-    activation: Activation,
-    scratch: Vec<f32>,
-}
-
-impl HostMlp {
-    /// Copies member `k` of `mlp` into this mirror (reusing its buffers).
-    pub(crate) fn refresh(&mut self, mlp: &Mlp, k: usize) {
-        let offsets = mlp.param_offsets();
-        self.layers.resize_with(mlp.layers.len(), || HostLayer {
-            input: 0,
-            output: 0,
-            w: Vec::new(),
-            b: Vec::new(),
-            ln: None,
-            hidden: false,
-        });
-        let slice_k = |t: &T3, dst: &mut Vec<f32>| {
-            let [_, r, c] = t.dims();
-            let part = t.clone().narrow(0, k, 1);
-            dst.resize(r * c, 0.0);
-            backend::copy_to(part, dst);
-        };
-        let mut widest = 0;
-        for (l, shape) in mlp.layers.iter().enumerate() {
-            let p = offsets[l];
-            let hl = &mut self.layers[l];
-            hl.input = shape.input;
-            hl.output = shape.output;
-            hl.hidden = shape.hidden;
-            slice_k(&mlp.params[p], &mut hl.w);
-            slice_k(&mlp.params[p + 1], &mut hl.b);
-            if shape.layer_norm {
-                let (mut g, mut be) = hl.ln.take().unwrap_or_default();
-                slice_k(&mlp.params[p + 2], &mut g);
-                slice_k(&mlp.params[p + 3], &mut be);
-                hl.ln = Some((g, be));
-            } else {
-                hl.ln = None;
-            }
-            widest = widest.max(shape.output).max(shape.input);
-        }
-        self.scratch.resize(2 * widest, 0.0);
-    }
-
-    /// Evaluates one row: `x` (input width) -> `out` (output width).
-    pub(crate) fn forward_row(&mut self, x: &[f32], out: &mut [f32]) {
-        let widest = self.scratch.len() / 2;
-        let (a, b) = self.scratch.split_at_mut(widest);
-        a[..x.len()].copy_from_slice(x);
-        let (mut cur, mut next) = (a, b);
-        let n = self.layers.len();
-        for (l, layer) in self.layers.iter().enumerate() {
-            let y = &mut next[..layer.output];
-            y.copy_from_slice(&layer.b);
-            for (i, &xi) in cur[..layer.input].iter().enumerate() {
-                let row = &layer.w[i * layer.output..(i + 1) * layer.output];
-                for (yj, wj) in y.iter_mut().zip(row) {
-                    *yj += xi * wj;
-                }
-            }
-            if let Some((g, be)) = &layer.ln {
-                let m = y.iter().sum::<f32>() / y.len() as f32;
-                let var = y.iter().map(|v| (v - m) * (v - m)).sum::<f32>() / y.len() as f32;
-                let inv = 1.0 / (var + LN_EPS).sqrt();
-                for ((v, gj), bj) in y.iter_mut().zip(g).zip(be) {
-                    *v = (*v - m) * inv * gj + bj;
-                }
-            }
-            if layer.hidden {
-                match self.activation {
-                    Activation::Relu => y.iter_mut().for_each(|v| *v = v.max(0.0)),
-                    Activation::Tanh => y.iter_mut().for_each(|v| *v = v.tanh()),
-                    Activation::Identity => {}
-                }
-            }
-            if l + 1 == n {
-                out.copy_from_slice(y);
-            }
-            std::mem::swap(&mut cur, &mut next);
-        }
-    }
 }
 
 #[cfg(test)]
@@ -479,21 +401,5 @@ mod tests {
     #[test]
     fn finite_differences_match_backward_relu_ensemble_inputs() {
         check(MlpConfig::new(vec![16]), 2, 2);
-    }
-
-    #[test]
-    fn host_mirror_matches_tensor_forward() {
-        let mut rng = rsa_core::stream(3, "host");
-        let cfg = MlpConfig::new(vec![16, 8]).with_layer_norm(true);
-        let mlp = cfg.init(4, 3, 1, &mut rng);
-        let x: Vec<f32> = (0..4).map(|i| i as f32 * 0.3 - 0.5).collect();
-        let (y, _) = mlp.forward(backend::tensor(&x, [1, 1, 4]), false);
-        let y = backend::to_vec(&y);
-        let mut host = mlp.host(0);
-        let mut out = vec![0.0; 3];
-        host.forward_row(&x, &mut out);
-        for (a, b) in y.iter().zip(&out) {
-            assert!((a - b).abs() < 1e-5, "{a} vs {b}");
-        }
     }
 }

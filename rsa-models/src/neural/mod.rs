@@ -6,6 +6,8 @@ mod adam;
 mod backend;
 pub mod bench;
 mod config_error;
+mod host_mlp;
+mod matmul;
 mod mlp;
 
 pub use activation::Activation;

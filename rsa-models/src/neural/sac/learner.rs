@@ -1,29 +1,35 @@
-//! `Sac`: the SAC update (critic, actor, temperature, Polyak targets) and the act path.
+//! `Sac`: the SAC update (critic, actor, temperature, Polyak targets) and the act path, on host
+//! networks ([`HostMlp`]: faer matmuls into preallocated buffers, no tensor and no allocation per
+//! update once warm).
 
+use faer::Par;
 use serde::{Deserialize, Serialize};
 
 use super::config::{SacConfig, Temperature};
-use super::squash;
+use super::scalar_adam::ScalarAdam;
+use super::squash::Squashed;
 use crate::neural::adam::{Adam, AdamState};
-use crate::neural::backend::{self, T3, Threads};
-use crate::neural::mlp::{HostMlp, Mlp, MlpState};
+use crate::neural::backend::Threads;
+use crate::neural::host_mlp::{HostMlp, HostTrace};
+use crate::neural::mlp::MlpState;
 use rsa_core::{ActMode, Checkpoint, Learner, ModelError, Policy, Rng, Stats, TransitionBatch};
 
-/// Up to this many rows, acting runs on the host mirror (no tensors, no allocation); above it the
-/// batched tensor path is faster.
-const HOST_ROWS: usize = 8;
+/// Up to this many rows, acting runs on the calling thread without parallelism (one env step's
+/// latency); larger batches use the model's thread budget.
+const SMALL_ROWS: usize = 8;
 
 /// Soft actor-critic, goal-conditioned: actor `pi(a | s, g)`, twin critics `Q_k(s, g, a)` (one
-/// ensemble, one batched matmul per layer), Polyak targets, learnt temperature. Acts in `[-1, 1]^A`.
+/// ensemble, two matmuls per layer into shared buffers), Polyak targets, learnt temperature.
+/// Acts in `[-1, 1]^A`.
 #[derive(Clone)]
 pub struct Sac {
     cfg: SacConfig,
     state_dim: usize,
     goal_dim: usize,
     action_dim: usize,
-    actor: Mlp,
-    critic: Mlp,
-    critic_target: Mlp,
+    actor: HostMlp,
+    critic: HostMlp,
+    critic_target: HostMlp,
     actor_opt: Adam,
     critic_opt: Adam,
     log_alpha: f32,
@@ -35,32 +41,41 @@ pub struct Sac {
     act_rng: Rng,
     updates: u64,
     threads: Threads,
-    host_actor: HostMlp,
-    host_stale: bool,
-    row_in: Vec<f32>,
-    row_out: Vec<f32>,
-    scratch_sg: Vec<f32>,
-    scratch_next: Vec<f32>,
-    scratch_eps: Vec<f32>,
+    par: Par,
+    scratch: Box<Scratch>,
 }
 
-/// Adam on the scalar `log alpha`.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-struct ScalarAdam {
-    t: u64,
-    m: f64,
-    v: f64,
-}
-
-impl ScalarAdam {
-    fn step(&mut self, x: &mut f32, g: f64, lr: f32) {
-        self.t += 1;
-        self.m = 0.9 * self.m + 0.1 * g;
-        self.v = 0.999 * self.v + 0.001 * g * g;
-        let mh = self.m / (1.0 - 0.9f64.powi(self.t as i32));
-        let vh = self.v / (1.0 - 0.999f64.powi(self.t as i32));
-        *x -= (f64::from(lr) * mh / (vh.sqrt() + 1e-8)) as f32;
-    }
+/// Every buffer of an update and of the act and Q paths, sized on first use.
+#[derive(Clone, Default)]
+struct Scratch {
+    /// `[s, g]` and `[s', g]` rows, `[n, S + G]`.
+    sg: Vec<f32>,
+    sg_next: Vec<f32>,
+    /// Critic input rows `[s, g, a]`, `[n, S + G + A]`.
+    q_in: Vec<f32>,
+    /// Update noise: `n A` for the next actions, then `n A` for the actor step.
+    eps: Vec<f32>,
+    /// Critic targets `y`, `[n]`.
+    y: Vec<f32>,
+    /// Gradient w.r.t. the two critics' outputs, `[2, n, 1]`.
+    dq: Vec<f32>,
+    /// Gradient w.r.t. the critic input, `[1, n, S + G + A]`.
+    dx: Vec<f32>,
+    /// `dQ/da`, `[n, A]`.
+    dq_da: Vec<f32>,
+    /// Gradient w.r.t. the actor output, `[n, 2A]`.
+    d_head: Vec<f32>,
+    actor_trace: HostTrace,
+    critic_trace: HostTrace,
+    next: Squashed,
+    pi: Squashed,
+    actor_grads: Vec<Vec<f32>>,
+    critic_grads: Vec<Vec<f32>>,
+    /// Act and Q paths (kept apart from the update's buffers).
+    act_in: Vec<f32>,
+    act_eps: Vec<f32>,
+    act_trace: HostTrace,
+    act: Squashed,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -77,6 +92,21 @@ struct SacState {
     updates: u64,
 }
 
+/// What [`super::reference::ReferenceSac`] copies from a learner.
+pub(crate) struct ReferenceParts<'a> {
+    pub(crate) cfg: &'a SacConfig,
+    pub(crate) dims: (usize, usize, usize),
+    pub(crate) actor: MlpState,
+    pub(crate) critic: MlpState,
+    pub(crate) critic_target: MlpState,
+    pub(crate) actor_opt: AdamState,
+    pub(crate) critic_opt: AdamState,
+    pub(crate) log_alpha: f32,
+    pub(crate) alpha_adam: ScalarAdam,
+    pub(crate) target_entropy: f32,
+    pub(crate) rng: Rng,
+}
+
 impl Sac {
     pub(crate) fn new(
         cfg: SacConfig,
@@ -87,8 +117,8 @@ impl Sac {
     ) -> Result<Self, ModelError> {
         let mut init = rsa_core::stream(seed, "sac/init");
         let obs = state_dim + goal_dim;
-        let actor = cfg.actor.init(obs, 2 * action_dim, 1, &mut init);
-        let critic = cfg.critic.init(obs + action_dim, 1, 2, &mut init);
+        let actor = cfg.actor.init_host(obs, 2 * action_dim, 1, &mut init);
+        let critic = cfg.critic.init_host(obs + action_dim, 1, 2, &mut init);
         let critic_target = critic.clone();
         let (log_alpha, target_entropy) = match cfg.temperature {
             Temperature::Auto { initial, target_entropy } => {
@@ -97,10 +127,14 @@ impl Sac {
             Temperature::Fixed { value } => (value.max(f32::MIN_POSITIVE).ln(), 0.0),
         };
         let threads = Threads::new(cfg.threads)?;
+        let scratch = Box::new(Scratch {
+            actor_grads: actor.zeros_like(),
+            critic_grads: critic.zeros_like(),
+            ..Scratch::default()
+        });
         Ok(Self {
-            actor_opt: Adam::new(cfg.actor_lr, actor.params()),
-            critic_opt: Adam::new(cfg.critic_lr, critic.params()),
-            host_actor: actor.host(0),
+            actor_opt: Adam::new_host(cfg.actor_lr, actor.params()),
+            critic_opt: Adam::new_host(cfg.critic_lr, critic.params()),
             actor,
             critic,
             critic_target,
@@ -110,13 +144,9 @@ impl Sac {
             rng: rsa_core::stream(seed, "sac/update"),
             act_rng: rsa_core::stream(seed, "sac/act"),
             updates: 0,
+            par: threads.par(),
             threads,
-            host_stale: false,
-            row_in: vec![0.0; obs],
-            row_out: vec![0.0; 2 * action_dim],
-            scratch_sg: Vec::new(),
-            scratch_next: Vec::new(),
-            scratch_eps: Vec::new(),
+            scratch,
             cfg,
             state_dim,
             goal_dim,
@@ -154,8 +184,31 @@ impl Sac {
         self.updates
     }
 
-    /// Concatenates `[s, g]` rows (and optionally `a`) into `out`.
-    fn concat_rows(parts: &[(&[f32], usize)], n: usize, out: &mut Vec<f32>) {
+    /// The parts a reference copy needs.
+    pub(crate) fn reference_parts(&self) -> ReferenceParts<'_> {
+        ReferenceParts {
+            cfg: &self.cfg,
+            dims: (self.state_dim, self.goal_dim, self.action_dim),
+            actor: self.actor.state(),
+            critic: self.critic.state(),
+            critic_target: self.critic_target.state(),
+            actor_opt: self.actor_opt.state(),
+            critic_opt: self.critic_opt.state(),
+            log_alpha: self.log_alpha,
+            alpha_adam: self.alpha_adam.clone(),
+            target_entropy: self.target_entropy,
+            rng: self.rng.clone(),
+        }
+    }
+
+    /// The networks' parameters: actor, critics, target critics.
+    #[cfg(test)]
+    pub(crate) fn params(&self) -> [&[Vec<f32>]; 3] {
+        [self.actor.params(), self.critic.params(), self.critic_target.params()]
+    }
+
+    /// Concatenates rows of the given parts (`(data, width)`) into `out`.
+    pub(crate) fn concat_rows(parts: &[(&[f32], usize)], n: usize, out: &mut Vec<f32>) {
         out.clear();
         for i in 0..n {
             for (data, w) in parts {
@@ -182,54 +235,67 @@ impl Sac {
             });
         }
         let alpha = self.alpha();
-        let obs = sd + gd;
-
-        Self::concat_rows(&[(&b.states, sd), (&b.goals, gd)], n, &mut self.scratch_sg);
-        let sg = backend::tensor(&self.scratch_sg, [1, n, obs]);
-        Self::concat_rows(&[(&b.next_states, sd), (&b.goals, gd)], n, &mut self.scratch_next);
-        let sg_next = backend::tensor(&self.scratch_next, [1, n, obs]);
-        let actions = backend::tensor(&b.actions, [1, n, ad]);
-        let rewards = backend::tensor(&b.rewards, [1, n, 1]);
-        let not_done = backend::tensor(&b.dones, [1, n, 1]).neg().add_scalar(1.0);
-        Self::fill_normal(&mut self.rng, &mut self.scratch_eps, 2 * n * ad);
-        let eps_next = backend::tensor(&self.scratch_eps[..n * ad], [1, n, ad]);
-        let eps_now = backend::tensor(&self.scratch_eps[n * ad..], [1, n, ad]);
+        let (obs, par, gamma) = (sd + gd, self.par, self.cfg.gamma);
         let (lo, hi) = (self.cfg.log_std_min, self.cfg.log_std_max);
+        let w = &mut *self.scratch;
+        Self::concat_rows(&[(&b.states, sd), (&b.goals, gd)], n, &mut w.sg);
+        Self::concat_rows(&[(&b.next_states, sd), (&b.goals, gd)], n, &mut w.sg_next);
+        Self::fill_normal(&mut self.rng, &mut w.eps, 2 * n * ad);
+        let (eps_next, eps_now) = w.eps.split_at(n * ad);
 
         // Critic target (no gradient anywhere): y = r + gamma (1 - d) (min_k Q'_k(s', a') - alpha ln pi(a'|s')).
-        let (head_next, _) = self.actor.forward(sg_next.clone(), false);
-        let next = squash::sample(head_next, eps_next, lo, hi);
-        let (q_next, _) = self.critic_target.forward(T3::cat(vec![sg_next, next.action], 2), false);
-        let soft_v = q_next.min_dim(0) - next.log_prob.mul_scalar(alpha);
-        let y = rewards + not_done * soft_v.mul_scalar(self.cfg.gamma);
+        let head_next = self.actor.forward(&w.sg_next, 1, n, &mut w.actor_trace, par);
+        w.next.sample(head_next, eps_next, ad, lo, hi);
+        Self::concat_rows(&[(&w.sg_next, obs), (&w.next.action, ad)], n, &mut w.q_in);
+        let q_next = self.critic_target.forward(&w.q_in, 1, n, &mut w.critic_trace, par);
+        w.y.clear();
+        w.y.extend((0..n).map(|i| {
+            let soft_v = q_next[i].min(q_next[n + i]) - w.next.log_prob[i] * alpha;
+            b.rewards[i] + (1.0 - b.dones[i]) * (soft_v * gamma)
+        }));
 
         // Critic step: L = 1/2 sum_k mean_b (Q_k - y)^2.
-        let (q, cache) = self.critic.forward(T3::cat(vec![sg.clone(), actions], 2), true);
-        let td = q - y;
-        let critic_loss = td.clone().square().sum().into_scalar::<f32>() * 0.5 / n as f32;
-        let cache = cache.ok_or(ModelError::Backend("critic cache missing".into()))?;
-        let (grads, _) = self.critic.backward(cache, td.div_scalar(n as f32), true, false);
-        self.critic_opt.step(self.critic.params_mut(), grads);
+        Self::concat_rows(&[(&w.sg, obs), (&b.actions, ad)], n, &mut w.q_in);
+        let q = self.critic.forward(&w.q_in, 1, n, &mut w.critic_trace, par);
+        w.dq.resize(2 * n, 0.0);
+        let mut sq = 0.0f64;
+        for (k, dq) in w.dq.chunks_exact_mut(n).enumerate() {
+            for (i, d) in dq.iter_mut().enumerate() {
+                let td = q[k * n + i] - w.y[i];
+                sq += f64::from(td) * f64::from(td);
+                *d = td / n as f32;
+            }
+        }
+        let critic_loss = (0.5 * sq / n as f64) as f32;
+        self.critic.backward(&mut w.critic_trace, &w.dq, Some(&mut w.critic_grads), None, par);
+        self.critic_opt.step_host(self.critic.params_mut(), &w.critic_grads);
 
         // Actor step: L = mean_b (alpha ln pi(a|s) - min_k Q_k(s, a)), a reparameterised.
-        let (head, actor_cache) = self.actor.forward(sg.clone(), true);
-        let pi = squash::sample(head, eps_now, lo, hi);
-        let (q_pi, q_cache) = self.critic.forward(T3::cat(vec![sg, pi.action.clone()], 2), true);
-        let q0 = q_pi.clone().narrow(0, 0, 1);
-        let q1 = q_pi.clone().narrow(0, 1, 1);
-        let pick0 = q0.clone().lower_equal(q1.clone()).float();
-        let q_min = q0.min_pair(q1);
-        let dq = T3::cat(vec![pick0.clone(), pick0.neg().add_scalar(1.0)], 0);
-        let q_cache = q_cache.ok_or(ModelError::Backend("critic cache missing".into()))?;
-        let (_, dx) = self.critic.backward(q_cache, dq, false, true);
-        let dx = dx.ok_or(ModelError::Backend("critic input gradient missing".into()))?;
-        let dq_da = dx.sum_dim(0).narrow(2, obs, ad);
-        let d_head = pi.head_grad(dq_da, alpha);
-        let actor_cache = actor_cache.ok_or(ModelError::Backend("actor cache missing".into()))?;
-        let (actor_grads, _) = self.actor.backward(actor_cache, d_head, true, false);
-        self.actor_opt.step(self.actor.params_mut(), actor_grads);
-        let log_prob_mean = pi.log_prob.clone().mean().into_scalar::<f32>();
-        let q_pi_mean = q_min.mean().into_scalar::<f32>();
+        let head = self.actor.forward(&w.sg, 1, n, &mut w.actor_trace, par);
+        w.pi.sample(head, eps_now, ad, lo, hi);
+        Self::concat_rows(&[(&w.sg, obs), (&w.pi.action, ad)], n, &mut w.q_in);
+        let q_pi = self.critic.forward(&w.q_in, 1, n, &mut w.critic_trace, par);
+        // Each row's gradient flows through the smaller critic (ties: the first).
+        let mut q_pi_sum = 0.0f64;
+        for i in 0..n {
+            let (q0, q1) = (q_pi[i], q_pi[n + i]);
+            let pick0 = if q0 <= q1 { 1.0 } else { 0.0 };
+            w.dq[i] = pick0;
+            w.dq[n + i] = 1.0 - pick0;
+            q_pi_sum += f64::from(q0.min(q1));
+        }
+        w.dx.resize(n * (obs + ad), 0.0);
+        self.critic.backward(&mut w.critic_trace, &w.dq, None, Some(&mut w.dx), par);
+        w.dq_da.clear();
+        for row in w.dx.chunks_exact(obs + ad) {
+            w.dq_da.extend_from_slice(&row[obs..]);
+        }
+        w.d_head.resize(2 * n * ad, 0.0);
+        w.pi.head_grad(&w.dq_da, alpha, &mut w.d_head);
+        self.actor.backward(&mut w.actor_trace, &w.d_head, Some(&mut w.actor_grads), None, par);
+        self.actor_opt.step_host(self.actor.params_mut(), &w.actor_grads);
+        let log_prob_mean = (w.pi.log_prob.iter().map(|&v| f64::from(v)).sum::<f64>() / n as f64) as f32;
+        let q_pi_mean = (q_pi_sum / n as f64) as f32;
         let actor_loss = alpha * log_prob_mean - q_pi_mean;
 
         // Temperature step: L = -mean_b log_alpha (ln pi + target_entropy).
@@ -242,7 +308,6 @@ impl Sac {
 
         self.critic_target.soft_update(&self.critic, self.cfg.tau);
         self.updates += 1;
-        self.host_stale = true;
         if !critic_loss.is_finite() {
             return Err(ModelError::NonFinite {
                 what: "sac critic loss",
@@ -259,55 +324,22 @@ impl Sac {
             .with("charts/q_pi", f64::from(q_pi_mean)))
     }
 
-    /// Batched acting through the tensor path (large `n`, e.g. next actions for a minibatch).
-    fn act_tensor(&mut self, states: &[f32], goals: &[f32], mode: ActMode, actions: &mut [f32]) {
+    /// Acting on `n` rows: one actor forward, then the squashed sample (the mean for greedy).
+    fn act_rows(&mut self, states: &[f32], goals: &[f32], mode: ActMode, actions: &mut [f32], par: Par) {
         let (sd, gd, ad) = (self.state_dim, self.goal_dim, self.action_dim);
         let n = actions.len() / ad;
-        Self::concat_rows(&[(states, sd), (goals, gd)], n, &mut self.scratch_sg);
-        let x = backend::tensor(&self.scratch_sg, [1, n, sd + gd]);
-        let eps = match mode {
-            ActMode::Greedy => backend::zeros([1, n, ad]),
-            ActMode::Explore => {
-                Self::fill_normal(&mut self.act_rng, &mut self.scratch_eps, n * ad);
-                backend::tensor(&self.scratch_eps, [1, n, ad])
+        let w = &mut *self.scratch;
+        Self::concat_rows(&[(states, sd), (goals, gd)], n, &mut w.act_in);
+        match mode {
+            ActMode::Greedy => {
+                w.act_eps.clear();
+                w.act_eps.resize(n * ad, 0.0);
             }
-        };
-        let (lo, hi) = (self.cfg.log_std_min, self.cfg.log_std_max);
-        let threads = self.threads.clone();
-        let actor = &self.actor;
-        threads.run(|| {
-            let (head, _) = actor.forward(x, false);
-            backend::copy_to(squash::sample(head, eps, lo, hi).action, actions);
-        });
-    }
-
-    fn act_rows(&mut self, states: &[f32], goals: &[f32], mode: ActMode, actions: &mut [f32]) {
-        let (sd, gd, ad) = (self.state_dim, self.goal_dim, self.action_dim);
-        let n = actions.len() / ad;
-        if n > HOST_ROWS {
-            return self.act_tensor(states, goals, mode, actions);
+            ActMode::Explore => Self::fill_normal(&mut self.act_rng, &mut w.act_eps, n * ad),
         }
-        if self.host_stale {
-            self.host_actor.refresh(&self.actor, 0);
-            self.host_stale = false;
-        }
-        let (lo, hi) = (self.cfg.log_std_min, self.cfg.log_std_max);
-        for i in 0..n {
-            self.row_in[..sd].copy_from_slice(&states[i * sd..(i + 1) * sd]);
-            self.row_in[sd..].copy_from_slice(&goals[i * gd..(i + 1) * gd]);
-            self.host_actor.forward_row(&self.row_in, &mut self.row_out);
-            for j in 0..ad {
-                let mean = self.row_out[j];
-                let u = match mode {
-                    ActMode::Greedy => mean,
-                    ActMode::Explore => {
-                        let std = self.row_out[ad + j].clamp(lo, hi).exp();
-                        mean + std * rsa_core::normal(&mut self.act_rng)
-                    }
-                };
-                actions[i * ad + j] = u.tanh();
-            }
-        }
+        let head = self.actor.forward(&w.act_in, 1, n, &mut w.act_trace, par);
+        w.act.sample(head, &w.act_eps, ad, self.cfg.log_std_min, self.cfg.log_std_max);
+        actions.copy_from_slice(&w.act.action);
     }
 }
 
@@ -325,9 +357,15 @@ impl Policy for Sac {
     #[track_caller]
     fn act_batch(&mut self, states: &[f32], goals: &[f32], mode: ActMode, actions: &mut [f32]) {
         let n = actions.len() / self.action_dim;
+        assert_eq!(actions.len(), n * self.action_dim, "sac.act_batch: actions must be n x action_dim");
         assert_eq!(states.len(), n * self.state_dim, "sac.act_batch: states must be n x state_dim");
         assert_eq!(goals.len(), n * self.goal_dim, "sac.act_batch: goals must be n x goal_dim");
-        self.act_rows(states, goals, mode, actions);
+        if n <= SMALL_ROWS {
+            self.act_rows(states, goals, mode, actions, Par::Seq);
+        } else {
+            let (threads, par) = (self.threads.clone(), self.par);
+            threads.run(|| self.act_rows(states, goals, mode, actions, par));
+        }
     }
 }
 
@@ -354,13 +392,14 @@ impl Learner for Sac {
         assert_eq!(states.len(), n * sd, "sac.q_value: states must be n x state_dim");
         assert_eq!(goals.len(), n * gd, "sac.q_value: goals must be n x goal_dim");
         assert_eq!(actions.len(), n * ad, "sac.q_value: actions must be n x action_dim");
-        let mut x = Vec::with_capacity(n * (sd + gd + ad));
-        Self::concat_rows(&[(states, sd), (goals, gd), (actions, ad)], n, &mut x);
-        let threads = self.threads.clone();
-        let critic = &self.critic;
+        let (threads, par) = (self.threads.clone(), self.par);
+        let (critic, w) = (&self.critic, &mut *self.scratch);
         threads.run(|| {
-            let (q, _) = critic.forward(backend::tensor_from_vec(x, [1, n, sd + gd + ad]), false);
-            backend::copy_to(q.min_dim(0), out);
+            Self::concat_rows(&[(states, sd), (goals, gd), (actions, ad)], n, &mut w.act_in);
+            let q = critic.forward(&w.act_in, 1, n, &mut w.act_trace, par);
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = q[i].min(q[n + i]);
+            }
         });
         Ok(())
     }
@@ -394,7 +433,6 @@ impl Checkpoint for Sac {
         self.rng = s.rng;
         self.act_rng = s.act_rng;
         self.updates = s.updates;
-        self.host_stale = true;
         Ok(())
     }
 }

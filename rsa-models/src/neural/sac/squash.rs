@@ -1,76 +1,114 @@
-//! The tanh-squashed Gaussian policy head: sampling, log-density and its reparameterised gradient.
-
-use crate::neural::backend::T3;
+//! The tanh-squashed Gaussian policy head on host buffers: sampling, log-density and its
+//! reparameterised gradient.
 
 /// `ln(2 pi) / 2`.
-const HALF_LN_2PI: f32 = 0.918_938_5;
+pub(crate) const HALF_LN_2PI: f32 = 0.918_938_5;
 /// Keeps `ln(1 - a^2)` finite at `|a| = 1` (as in SB3 and the SAC paper's code).
-const SQUASH_EPS: f32 = 1e-6;
+pub(crate) const SQUASH_EPS: f32 = 1e-6;
 
-/// A sampled batch of squashed actions and what their gradient needs.
+/// A sampled batch of squashed actions and what their gradient needs (buffers reused between
+/// calls).
+#[derive(Debug, Clone, Default)]
 pub(crate) struct Squashed {
-    /// Actions `a = tanh(mu + sigma * eps)`, `[1, n, A]`.
-    pub(crate) action: T3,
-    /// `ln pi(a | s)`, `[1, n, 1]`.
-    pub(crate) log_prob: T3,
-    eps: T3,
-    std: T3,
+    n: usize,
+    a_dim: usize,
+    /// Actions `a = tanh(mu + sigma * eps)`, `[n, A]`.
+    pub(crate) action: Vec<f32>,
+    /// `ln pi(a | s)`, `[n]`.
+    pub(crate) log_prob: Vec<f32>,
+    eps: Vec<f32>,
+    std: Vec<f32>,
     /// 1 where `log sigma` was inside its clamp range (gradient passes), else 0.
-    in_range: T3,
-}
-
-/// Samples `a = tanh(mu + sigma eps)` from the actor output `[1, n, 2A]` (means, then log-stds).
-pub(crate) fn sample(head: T3, eps: T3, log_std_min: f32, log_std_max: f32) -> Squashed {
-    let a_dim = head.dims()[2] / 2;
-    let mean = head.clone().narrow(2, 0, a_dim);
-    let log_std_raw = head.narrow(2, a_dim, a_dim);
-    let in_range = log_std_raw
-        .clone()
-        .greater_equal_elem(log_std_min)
-        .float()
-        .mul(log_std_raw.clone().lower_equal_elem(log_std_max).float());
-    let log_std = log_std_raw.clamp(log_std_min, log_std_max);
-    let std = log_std.clone().exp();
-    let action = (mean + std.clone() * eps.clone()).tanh();
-    let gauss = (eps.clone().square().mul_scalar(-0.5) - log_std).sub_scalar(HALF_LN_2PI);
-    let squash = action.clone().square().neg().add_scalar(1.0 + SQUASH_EPS).log();
-    let log_prob = (gauss - squash).sum_dim(2);
-    Squashed { action, log_prob, eps, std, in_range }
+    in_range: Vec<f32>,
 }
 
 impl Squashed {
-    /// Gradient w.r.t. the actor output `[1, n, 2A]` of `mean_b(alpha ln pi - Q)`, given
-    /// `dq_da = dQ/da` `[1, n, A]`.
-    pub(crate) fn head_grad(&self, dq_da: T3, alpha: f32) -> T3 {
-        let n = self.action.dims()[1] as f32;
-        let a2 = self.action.clone().square();
-        let one_minus = a2.clone().neg().add_scalar(1.0);
-        // d/du of alpha * (-ln(1 - a^2 + eps)) through a = tanh(u), and of -Q.
-        let d_squash =
-            (self.action.clone().mul_scalar(2.0) * one_minus.clone()) / a2.neg().add_scalar(1.0 + SQUASH_EPS);
-        let du = (d_squash.mul_scalar(alpha) - dq_da * one_minus).div_scalar(n);
-        // u = mu + sigma eps: du/dmu = 1, du/dlog sigma = sigma eps; the Gaussian term adds -alpha.
-        let dlog_std = ((du.clone() * self.eps.clone() * self.std.clone()).sub_scalar(alpha / n))
-            * self.in_range.clone();
-        T3::cat(vec![du, dlog_std], 2)
+    /// Samples `a = tanh(mu + sigma eps)` from the actor output (means, then log-stds per row).
+    ///
+    /// # Shapes
+    /// `head`: `[n, 2A]`; `eps`: `[n, A]`.
+    #[track_caller]
+    pub(crate) fn sample(
+        &mut self,
+        head: &[f32],
+        eps: &[f32],
+        a_dim: usize,
+        log_std_min: f32,
+        log_std_max: f32,
+    ) {
+        let n = eps.len() / a_dim;
+        assert_eq!(eps.len(), n * a_dim, "squash: eps must be n x A");
+        assert_eq!(head.len(), 2 * n * a_dim, "squash: head must be n x 2A");
+        self.n = n;
+        self.a_dim = a_dim;
+        self.eps.clear();
+        self.eps.extend_from_slice(eps);
+        for v in [&mut self.action, &mut self.std, &mut self.in_range] {
+            v.resize(n * a_dim, 0.0);
+        }
+        self.log_prob.resize(n, 0.0);
+        for i in 0..n {
+            let mut lp = 0.0f32;
+            for j in 0..a_dim {
+                let (mean, raw) = (head[i * 2 * a_dim + j], head[i * 2 * a_dim + a_dim + j]);
+                let idx = i * a_dim + j;
+                let inside = raw >= log_std_min && raw <= log_std_max;
+                self.in_range[idx] = if inside { 1.0 } else { 0.0 };
+                let log_std = raw.clamp(log_std_min, log_std_max);
+                let std = log_std.exp();
+                let e = eps[idx];
+                let a = (mean + std * e).tanh();
+                let gauss = (e * e * -0.5 - log_std) - HALF_LN_2PI;
+                let squash = (-(a * a) + (1.0 + SQUASH_EPS)).ln();
+                lp += gauss - squash;
+                self.std[idx] = std;
+                self.action[idx] = a;
+            }
+            self.log_prob[i] = lp;
+        }
+    }
+
+    /// Gradient w.r.t. the actor output of `mean_b(alpha ln pi - Q)`, given `dq_da = dQ/da`.
+    ///
+    /// # Shapes
+    /// `dq_da`: `[n, A]`; `out`: `[n, 2A]` (means, then log-stds per row).
+    #[track_caller]
+    pub(crate) fn head_grad(&self, dq_da: &[f32], alpha: f32, out: &mut [f32]) {
+        let (n, a_dim) = (self.n, self.a_dim);
+        assert_eq!(dq_da.len(), n * a_dim, "squash: dq_da must be n x A");
+        assert_eq!(out.len(), 2 * n * a_dim, "squash: out must be n x 2A");
+        let nf = n as f32;
+        for i in 0..n {
+            for j in 0..a_dim {
+                let idx = i * a_dim + j;
+                let a = self.action[idx];
+                let a2 = a * a;
+                let one_minus = -a2 + 1.0;
+                // d/du of alpha * (-ln(1 - a^2 + eps)) through a = tanh(u), and of -Q.
+                let d_squash = (a * 2.0 * one_minus) / (-a2 + (1.0 + SQUASH_EPS));
+                let du = (d_squash * alpha - dq_da[idx] * one_minus) / nf;
+                // u = mu + sigma eps: du/dmu = 1, du/dlog sigma = sigma eps; the Gaussian term adds -alpha.
+                let dlog_std = (du * self.eps[idx] * self.std[idx] - alpha / nf) * self.in_range[idx];
+                out[i * 2 * a_dim + j] = du;
+                out[i * 2 * a_dim + a_dim + j] = dlog_std;
+            }
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::neural::backend;
 
     /// `L(head) = mean_b(alpha ln pi - Q(a))` with `Q(a) = sum_j w_j a_j^2` (so dQ/da = 2 w a).
     fn loss(head: &[f32], eps: &[f32], n: usize, a_dim: usize, alpha: f32, w: &[f32]) -> f64 {
-        let s =
-            sample(backend::tensor(head, [1, n, 2 * a_dim]), backend::tensor(eps, [1, n, a_dim]), -5.0, 2.0);
-        let a = backend::to_vec(&s.action);
-        let lp = backend::to_vec(&s.log_prob);
+        let mut s = Squashed::default();
+        s.sample(head, eps, a_dim, -5.0, 2.0);
         let mut l = 0.0;
         for i in 0..n {
-            let q: f64 = (0..a_dim).map(|j| f64::from(w[j]) * f64::from(a[i * a_dim + j]).powi(2)).sum();
-            l += f64::from(alpha) * f64::from(lp[i]) - q;
+            let q: f64 =
+                (0..a_dim).map(|j| f64::from(w[j]) * f64::from(s.action[i * a_dim + j]).powi(2)).sum();
+            l += f64::from(alpha) * f64::from(s.log_prob[i]) - q;
         }
         l / n as f64
     }
@@ -83,15 +121,11 @@ mod tests {
         head[2 * a_dim - 1] = 3.0; // one log-std above the clamp: zero gradient there
         let eps: Vec<f32> = (0..n * a_dim).map(|_| rsa_core::normal(&mut rng)).collect();
         let w = [0.7f32, -0.4];
-        let s = sample(
-            backend::tensor(&head, [1, n, 2 * a_dim]),
-            backend::tensor(&eps, [1, n, a_dim]),
-            -5.0,
-            2.0,
-        );
-        let a = backend::to_vec(&s.action);
-        let dq: Vec<f32> = (0..n * a_dim).map(|i| 2.0 * w[i % a_dim] * a[i]).collect();
-        let g = backend::to_vec(&s.head_grad(backend::tensor(&dq, [1, n, a_dim]), alpha));
+        let mut s = Squashed::default();
+        s.sample(&head, &eps, a_dim, -5.0, 2.0);
+        let dq: Vec<f32> = (0..n * a_dim).map(|i| 2.0 * w[i % a_dim] * s.action[i]).collect();
+        let mut g = vec![0.0; n * 2 * a_dim];
+        s.head_grad(&dq, alpha, &mut g);
         let h = 1e-3f32;
         for i in 0..head.len() {
             let mut p = head.clone();
