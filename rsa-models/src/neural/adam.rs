@@ -82,6 +82,35 @@ impl Adam {
         }
     }
 
+    /// [`Adam::step_host`] followed by Polyak averaging of `target` towards the new parameters,
+    /// `target <- (1 - tau) target + tau params`, in the same pass (the parameters are read once).
+    #[track_caller]
+    pub(crate) fn step_host_polyak(
+        &mut self,
+        params: &mut [Vec<f32>],
+        grads: &[Vec<f32>],
+        target: &mut [Vec<f32>],
+        tau: f32,
+    ) {
+        assert_eq!(params.len(), grads.len(), "adam: one gradient per parameter");
+        assert_eq!(params.len(), self.m.len(), "adam: parameter count differs from the moments");
+        assert_eq!(params.len(), target.len(), "adam: one target per parameter");
+        let (step, eps_hat) = self.tick();
+        let (b1, b2) = (self.beta1, self.beta2);
+        for (i, ((p, g), t)) in params.iter_mut().zip(grads).zip(target.iter_mut()).enumerate() {
+            assert!(p.len() == g.len() && p.len() == t.len(), "adam: gradient or target shape differs");
+            let (m, v) = (&mut self.m[i], &mut self.v[i]);
+            for ((((p, &g), m), v), t) in
+                p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()).zip(t.iter_mut())
+            {
+                *m = b1 * *m + (1.0 - b1) * g;
+                *v = b2 * *v + (1.0 - b2) * g * g;
+                *p -= step * *m / (v.sqrt() + eps_hat);
+                *t = *t * (1.0 - tau) + *p * tau;
+            }
+        }
+    }
+
     /// One step `params -= lr * m_hat / (sqrt(v_hat) + eps)` (PyTorch's bias correction).
     #[track_caller]
     pub(crate) fn step(&mut self, params: &mut [T3], grads: Vec<T3>) {

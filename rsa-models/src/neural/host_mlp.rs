@@ -89,7 +89,7 @@ impl HostMlp {
         &self.params
     }
 
-    /// Mutable parameter vectors (optimiser steps).
+    /// Mutable parameter vectors (optimiser steps, Polyak averaging).
     pub(crate) fn params_mut(&mut self) -> &mut [Vec<f32>] {
         &mut self.params
     }
@@ -128,12 +128,18 @@ impl HostMlp {
             let (before, after) = tr.acts.split_at_mut(l + 1);
             let (xin, z) = (&before[l], &mut after[0]);
             let (w, b) = (&self.params[p], &self.params[p + 1]);
+            // One pass after each product: bias, and (without layer norm) the activation.
+            let fuse_act = layer.hidden && !layer.layer_norm;
             for k in 0..kk {
                 let xk = if l == 0 && k_in == 1 { &xin[..] } else { &xin[k * n * i..(k + 1) * n * i] };
                 let zk = &mut z[k * n * o..(k + 1) * n * o];
+                matmul(zk, xk, Op::N, &w[k * i * o..(k + 1) * i * o], Op::N, [n, o, i], false, par);
                 let bk = &b[k * o..(k + 1) * o];
-                zk.chunks_exact_mut(o).for_each(|row| row.copy_from_slice(bk));
-                matmul(zk, xk, Op::N, &w[k * i * o..(k + 1) * i * o], Op::N, [n, o, i], true, par);
+                if fuse_act {
+                    self.activation.bias_forward_host(zk, bk);
+                } else {
+                    zk.chunks_exact_mut(o).for_each(|row| row.iter_mut().zip(bk).for_each(|(z, b)| *z += b));
+                }
             }
             if layer.layer_norm {
                 let (g, beta) = (&self.params[p + 2], &self.params[p + 3]);
@@ -153,7 +159,7 @@ impl HostMlp {
                     }
                 }
             }
-            if layer.hidden {
+            if layer.hidden && layer.layer_norm {
                 self.activation.forward_host(z);
             }
         }
@@ -198,9 +204,24 @@ impl HostMlp {
             let layer = self.layers[l];
             let (i, o, p) = (layer.input, layer.output, self.offsets[l]);
             let dz = &mut cur[..kk * n * o];
-            if layer.hidden {
+            // Without layer norm, the activation's derivative and the bias gradient share one pass.
+            let mut bias_done = false;
+            if layer.hidden && !layer.layer_norm {
+                if let Some(gr) = grads.as_deref_mut() {
+                    let y = &acts[l + 1];
+                    for k in 0..kk {
+                        let range = k * n * o..(k + 1) * n * o;
+                        let gbk = &mut gr[p + 1][k * o..(k + 1) * o];
+                        self.activation.backward_bias_host(&y[range.clone()], &mut dz[range], gbk);
+                    }
+                    bias_done = true;
+                } else {
+                    self.activation.backward_host(&acts[l + 1], dz);
+                }
+            } else if layer.hidden {
                 self.activation.backward_host(&acts[l + 1], dz);
-                if layer.layer_norm {
+                // Layer norm: gain and bias gradients, then the normalisation's Jacobian.
+                {
                     let g = &self.params[p + 2];
                     let (xh, inv) = (&x_hat[l], &inv_std[l]);
                     if let Some(gr) = grads.as_deref_mut() {
@@ -252,10 +273,12 @@ impl HostMlp {
                         false,
                         par,
                     );
-                    let gbk = &mut gbias[k * o..(k + 1) * o];
-                    gbk.fill(0.0);
-                    for row in dzk.chunks_exact(o) {
-                        gbk.iter_mut().zip(row).for_each(|(g, d)| *g += d);
+                    if !bias_done {
+                        let gbk = &mut gbias[k * o..(k + 1) * o];
+                        gbk.fill(0.0);
+                        for row in dzk.chunks_exact(o) {
+                            gbk.iter_mut().zip(row).for_each(|(g, d)| *g += d);
+                        }
                     }
                 }
             }
@@ -289,13 +312,6 @@ impl HostMlp {
                     matmul(target, dzk, Op::N, wk, Op::T, [n, i, o], acc, par);
                 }
             }
-        }
-    }
-
-    /// Polyak averaging towards `source`: `self <- (1 - tau) self + tau source`.
-    pub(crate) fn soft_update(&mut self, source: &HostMlp, tau: f32) {
-        for (t, s) in self.params.iter_mut().zip(&source.params) {
-            t.iter_mut().zip(s).for_each(|(t, s)| *t = *t * (1.0 - tau) + s * tau);
         }
     }
 

@@ -268,7 +268,14 @@ impl Sac {
         }
         let critic_loss = (0.5 * sq / n as f64) as f32;
         self.critic.backward(&mut w.critic_trace, &w.dq, Some(&mut w.critic_grads), None, par);
-        self.critic_opt.step_host(self.critic.params_mut(), &w.critic_grads);
+        // The critics stay fixed from here on, so the Polyak step of the targets (last in SB3's
+        // order) can share the Adam pass: same values, one read of the parameters.
+        self.critic_opt.step_host_polyak(
+            self.critic.params_mut(),
+            &w.critic_grads,
+            self.critic_target.params_mut(),
+            self.cfg.tau,
+        );
 
         // Actor step: L = mean_b (alpha ln pi(a|s) - min_k Q_k(s, a)), a reparameterised.
         let head = self.actor.forward(&w.sg, 1, n, &mut w.actor_trace, par);
@@ -306,7 +313,6 @@ impl Sac {
             self.alpha_adam.step(&mut self.log_alpha, g, self.cfg.alpha_lr);
         }
 
-        self.critic_target.soft_update(&self.critic, self.cfg.tau);
         self.updates += 1;
         if !critic_loss.is_finite() {
             return Err(ModelError::NonFinite {
@@ -371,6 +377,10 @@ impl Policy for Sac {
 
 impl Learner for Sac {
     fn update(&mut self, batch: &TransitionBatch) -> Result<Stats, ModelError> {
+        if self.threads.count() == 1 {
+            // Sequential matmuls need no pool: stay on the caller's thread (and its cache).
+            return self.update_inner(batch);
+        }
         let threads = self.threads.clone();
         threads.run(|| self.update_inner(batch))
     }
