@@ -26,6 +26,13 @@ pub(crate) struct AdamState {
     v: Vec<Vec<f32>>,
 }
 
+/// The step size and offset of one Adam step (bias correction folded in).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct AdamStep {
+    step: f32,
+    eps_hat: f32,
+}
+
 impl Adam {
     /// Zero moments shaped like `params`, betas (0.9, 0.999), eps 1e-8.
     pub(crate) fn new(lr: f32, params: &[T3]) -> Self {
@@ -69,44 +76,41 @@ impl Adam {
         }
     }
 
-    /// One step on host parameter vectors, in place (see [`Adam::step`]).
-    #[track_caller]
-    pub(crate) fn step_host(&mut self, params: &mut [Vec<f32>], grads: &[Vec<f32>]) {
-        assert_eq!(params.len(), grads.len(), "adam: one gradient per parameter");
-        assert_eq!(params.len(), self.m.len(), "adam: parameter count differs from the moments");
-        let s = self.tick();
-        let b = (self.beta1, self.beta2);
-        for (i, (p, g)) in params.iter_mut().zip(grads).enumerate() {
-            assert_eq!(p.len(), g.len(), "adam: gradient shape differs from its parameter");
-            Self::apply(b, s, p, g, &mut self.m[i], &mut self.v[i]);
-        }
+    /// Starts one step on host parameters: advances the step count; then call
+    /// [`Adam::update_param`] once per parameter (in any order, e.g. as each gradient is ready).
+    pub(crate) fn begin_step(&mut self) -> AdamStep {
+        let (step, eps_hat) = self.tick();
+        AdamStep { step, eps_hat }
     }
 
-    /// [`Adam::step_host`] followed by Polyak averaging of `target` towards the new parameters,
-    /// `target <- (1 - tau) target + tau params`, in the same pass (the parameters are read once).
+    /// Updates parameter `i` in place with gradient `g` (see [`Adam::step`]); with `target`, also
+    /// Polyak-averages it towards the new values, `target <- (1 - tau) target + tau p`, in the
+    /// same pass (the parameter is read once).
     #[track_caller]
-    pub(crate) fn step_host_polyak(
+    pub(crate) fn update_param(
         &mut self,
-        params: &mut [Vec<f32>],
-        grads: &[Vec<f32>],
-        target: &mut [Vec<f32>],
-        tau: f32,
+        s: AdamStep,
+        i: usize,
+        p: &mut [f32],
+        g: &[f32],
+        target: Option<(&mut [f32], f32)>,
     ) {
-        assert_eq!(params.len(), grads.len(), "adam: one gradient per parameter");
-        assert_eq!(params.len(), self.m.len(), "adam: parameter count differs from the moments");
-        assert_eq!(params.len(), target.len(), "adam: one target per parameter");
-        let (step, eps_hat) = self.tick();
-        let (b1, b2) = (self.beta1, self.beta2);
-        for (i, ((p, g), t)) in params.iter_mut().zip(grads).zip(target.iter_mut()).enumerate() {
-            assert!(p.len() == g.len() && p.len() == t.len(), "adam: gradient or target shape differs");
-            let (m, v) = (&mut self.m[i], &mut self.v[i]);
-            for ((((p, &g), m), v), t) in
-                p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()).zip(t.iter_mut())
-            {
-                *m = b1 * *m + (1.0 - b1) * g;
-                *v = b2 * *v + (1.0 - b2) * g * g;
-                *p -= step * *m / (v.sqrt() + eps_hat);
-                *t = *t * (1.0 - tau) + *p * tau;
+        let (b1, b2, AdamStep { step, eps_hat }) = (self.beta1, self.beta2, s);
+        let (m, v) = (&mut self.m[i], &mut self.v[i]);
+        assert!(
+            p.len() == g.len() && p.len() == m.len(),
+            "adam: parameter {i}: gradient or moment shape differs"
+        );
+        match target {
+            None => Self::apply((b1, b2), (step, eps_hat), p, g, m, v),
+            Some((t, tau)) => {
+                assert_eq!(t.len(), p.len(), "adam: parameter {i}: target shape differs");
+                for ((((p, &g), m), v), t) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()).zip(t) {
+                    *m = b1 * *m + (1.0 - b1) * g;
+                    *v = b2 * *v + (1.0 - b2) * g * g;
+                    *p -= step * *m / (v.sqrt() + eps_hat);
+                    *t = *t * (1.0 - tau) + *p * tau;
+                }
             }
         }
     }

@@ -172,16 +172,21 @@ impl HostMlp {
     /// when given, and the input gradient into `dx` when given (summed over the networks when they
     /// share their input).
     ///
+    /// With `update` (and `grads`), calls `update(index, parameter, gradient)` for each parameter
+    /// as soon as its layer is done, while parameter and gradient are still in cache (the
+    /// optimiser step; the layers below never read the parameters above them).
+    ///
     /// # Shapes
     /// `dy`: `[K, n, output]`; `dx`: `[k_in, n, input]`.
     #[track_caller]
     pub(crate) fn backward(
-        &self,
+        &mut self,
         tr: &mut HostTrace,
         dy: &[f32],
         mut grads: Option<&mut [Vec<f32>]>,
         mut dx: Option<&mut [f32]>,
         par: Par,
+        mut update: Option<&mut dyn FnMut(usize, &mut [f32], &[f32])>,
     ) {
         let (kk, n, k_in) = (self.ensemble, tr.n, tr.k_in);
         let n_layers = self.layers.len();
@@ -312,6 +317,12 @@ impl HostMlp {
                     matmul(target, dzk, Op::N, wk, Op::T, [n, i, o], acc, par);
                 }
             }
+            if let (Some(f), Some(gr)) = (update.as_deref_mut(), grads.as_deref()) {
+                let count = if layer.layer_norm { 4 } else { 2 };
+                for j in p..p + count {
+                    f(j, &mut self.params[j], &gr[j]);
+                }
+            }
         }
     }
 
@@ -367,7 +378,7 @@ mod tests {
         mlp.forward(&x, k_in, n, &mut tr, Par::Seq);
         let mut grads = mlp.zeros_like();
         let mut dx = vec![0.0; x.len()];
-        mlp.backward(&mut tr, &c, Some(&mut grads), Some(&mut dx), Par::Seq);
+        mlp.backward(&mut tr, &c, Some(&mut grads), Some(&mut dx), Par::Seq, None);
         let h = 1e-2f32;
         let base = mlp.state();
         let mut checked = 0;
@@ -417,7 +428,7 @@ mod tests {
     fn matches_the_burn_mlp_forward_and_backward() {
         let cfg = MlpConfig::new(vec![16, 8]).with_layer_norm(true);
         let (n, din, dout, kk) = (6, 4, 3, 2);
-        let host = cfg.init_host(din, dout, kk, &mut rsa_core::stream(3, "same"));
+        let mut host = cfg.init_host(din, dout, kk, &mut rsa_core::stream(3, "same"));
         let burn = cfg.init(din, dout, kk, &mut rsa_core::stream(3, "same"));
         assert_eq!(host.state(), burn.state(), "same draws");
         let x: Vec<f32> = (0..n * din).map(|i| (i as f32 * 0.3).sin()).collect();
@@ -426,7 +437,7 @@ mod tests {
         let y = host.forward(&x, 1, n, &mut tr, Par::Seq).to_vec();
         let mut grads = host.zeros_like();
         let mut dx = vec![0.0; n * din];
-        host.backward(&mut tr, &dy, Some(&mut grads), Some(&mut dx), Par::Seq);
+        host.backward(&mut tr, &dy, Some(&mut grads), Some(&mut dx), Par::Seq, None);
         let (yb, cache) = burn.forward(backend::tensor(&x, [1, n, din]), true);
         let (gb, dxb) = burn.backward(cache.expect("cache"), backend::tensor(&dy, [kk, n, dout]), true, true);
         let near = |a: &[f32], b: &[f32], what: &str| {

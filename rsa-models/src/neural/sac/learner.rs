@@ -267,14 +267,18 @@ impl Sac {
             }
         }
         let critic_loss = (0.5 * sq / n as f64) as f32;
-        self.critic.backward(&mut w.critic_trace, &w.dq, Some(&mut w.critic_grads), None, par);
-        // The critics stay fixed from here on, so the Polyak step of the targets (last in SB3's
-        // order) can share the Adam pass: same values, one read of the parameters.
-        self.critic_opt.step_host_polyak(
-            self.critic.params_mut(),
-            &w.critic_grads,
-            self.critic_target.params_mut(),
-            self.cfg.tau,
+        // Adam runs layer by layer inside the backward pass (each gradient still in cache). The
+        // critics stay fixed from here on, so the Polyak step of the targets (last in SB3's
+        // order) shares that pass: same values, one read of the parameters.
+        let (opt, target, tau) = (&mut self.critic_opt, &mut self.critic_target, self.cfg.tau);
+        let step = opt.begin_step();
+        self.critic.backward(
+            &mut w.critic_trace,
+            &w.dq,
+            Some(&mut w.critic_grads),
+            None,
+            par,
+            Some(&mut |i, p, g| opt.update_param(step, i, p, g, Some((&mut target.params_mut()[i], tau)))),
         );
 
         // Actor step: L = mean_b (alpha ln pi(a|s) - min_k Q_k(s, a)), a reparameterised.
@@ -292,15 +296,23 @@ impl Sac {
             q_pi_sum += f64::from(q0.min(q1));
         }
         w.dx.resize(n * (obs + ad), 0.0);
-        self.critic.backward(&mut w.critic_trace, &w.dq, None, Some(&mut w.dx), par);
+        self.critic.backward(&mut w.critic_trace, &w.dq, None, Some(&mut w.dx), par, None);
         w.dq_da.clear();
         for row in w.dx.chunks_exact(obs + ad) {
             w.dq_da.extend_from_slice(&row[obs..]);
         }
         w.d_head.resize(2 * n * ad, 0.0);
         w.pi.head_grad(&w.dq_da, alpha, &mut w.d_head);
-        self.actor.backward(&mut w.actor_trace, &w.d_head, Some(&mut w.actor_grads), None, par);
-        self.actor_opt.step_host(self.actor.params_mut(), &w.actor_grads);
+        let opt = &mut self.actor_opt;
+        let step = opt.begin_step();
+        self.actor.backward(
+            &mut w.actor_trace,
+            &w.d_head,
+            Some(&mut w.actor_grads),
+            None,
+            par,
+            Some(&mut |i, p, g| opt.update_param(step, i, p, g, None)),
+        );
         let log_prob_mean = (w.pi.log_prob.iter().map(|&v| f64::from(v)).sum::<f64>() / n as f64) as f32;
         let q_pi_mean = (q_pi_sum / n as f64) as f32;
         let actor_loss = alpha * log_prob_mean - q_pi_mean;
