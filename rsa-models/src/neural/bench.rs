@@ -124,12 +124,11 @@ pub fn peak_burn_matmul_gflops(threads: &Threads, sizes: &[usize]) -> (f64, usiz
     })
 }
 
+/// A square product `f(n, a, b, c)`: `c = a b`, all `n x n`.
+type MatmulFn<'a> = dyn FnMut(usize, &[f32], &[f32], &mut [f32]) + Send + 'a;
+
 /// Best of 3 timed batches of `f(n, a, b, c)` (an `n x n x n` product into `c`) per size.
-fn best_rate(
-    threads: &Threads,
-    sizes: &[usize],
-    f: &mut (dyn FnMut(usize, &[f32], &[f32], &mut [f32]) + Send),
-) -> (f64, usize) {
+fn best_rate(threads: &Threads, sizes: &[usize], f: &mut MatmulFn<'_>) -> (f64, usize) {
     threads.run(|| {
         let mut best = (0.0, 0);
         for &n in sizes {

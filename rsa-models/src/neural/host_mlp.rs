@@ -11,6 +11,9 @@ use super::matmul::{Op, matmul};
 use super::mlp::{LN_EPS, LayerShape, MlpConfig, MlpState};
 use rsa_core::{ModelError, Rng};
 
+/// An optimiser step on one parameter: `(index, parameter, gradient)`.
+pub(crate) type ParamUpdate<'a> = dyn FnMut(usize, &mut [f32], &[f32]) + 'a;
+
 /// `K` MLPs with identical shapes, parameters as plain vectors in layer order.
 #[derive(Debug, Clone)]
 pub(crate) struct HostMlp {
@@ -186,7 +189,7 @@ impl HostMlp {
         mut grads: Option<&mut [Vec<f32>]>,
         mut dx: Option<&mut [f32]>,
         par: Par,
-        mut update: Option<&mut dyn FnMut(usize, &mut [f32], &[f32])>,
+        mut update: Option<&mut ParamUpdate<'_>>,
     ) {
         let (kk, n, k_in) = (self.ensemble, tr.n, tr.k_in);
         let n_layers = self.layers.len();
@@ -319,8 +322,8 @@ impl HostMlp {
             }
             if let (Some(f), Some(gr)) = (update.as_deref_mut(), grads.as_deref()) {
                 let count = if layer.layer_norm { 4 } else { 2 };
-                for j in p..p + count {
-                    f(j, &mut self.params[j], &gr[j]);
+                for (j, (param, g)) in self.params.iter_mut().zip(gr).enumerate().skip(p).take(count) {
+                    f(j, param, g);
                 }
             }
         }
