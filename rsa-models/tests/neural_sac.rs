@@ -156,7 +156,7 @@ mod neural {
         let mut a = vec![0.0; 64];
         x.act_batch(&s, &s, ActMode::Explore, &mut a);
         assert!(a.iter().all(|v| (-1.0..=1.0).contains(v)));
-        // The batched tensor path and the per-row host path give the same greedy actions.
+        // 32 rows at once (thread pool) and row by row (caller thread): the same greedy actions.
         let mut batched = vec![0.0; 64];
         x.act_batch(&s, &s, ActMode::Greedy, &mut batched);
         for i in 0..32 {
