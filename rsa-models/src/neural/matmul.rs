@@ -1,5 +1,6 @@
 //! Row-major `f32` matrix products on faer's safe API (runtime-selected AVX-512 / AVX2 kernels):
-//! the hot path of [`super::host_mlp::HostMlp`], writing into caller-owned buffers.
+//! the hot path of [`super::host_mlp::HostMlp`], writing into caller-owned buffers, leaving the
+//! vector unit clean for the scalar and SSE code that follows.
 
 use faer::{Accum, MatMut, MatRef, Par};
 
@@ -42,6 +43,20 @@ pub(crate) fn matmul(
     };
     let beta = if accumulate { Accum::Add } else { Accum::Replace };
     faer::linalg::matmul::matmul(MatMut::from_row_major_slice_mut(c, m, n), beta, lhs, rhs, 1.0f32, par);
+    clear_upper_simd_state();
+}
+
+/// `vzeroupper` after faer's kernels: private-gemm-x86's AVX-512 assembly returns with the upper
+/// vector state dirty, and every later non-VEX SSE instruction (our own loops, glibc's `expf` /
+/// `logf` callers) then runs several times slower (measured: the policy head 294 -> 19 us after a
+/// product, 1024 `exp` calls 219 -> 4.6 us). Safe through pulp's feature token (faer re-exports
+/// pulp as `faer::traits::pulp`).
+#[inline]
+fn clear_upper_simd_state() {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(avx) = faer::traits::pulp::core_arch::x86::Avx::try_new() {
+        avx._mm256_zeroupper();
+    }
 }
 
 #[cfg(test)]
