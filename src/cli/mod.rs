@@ -1,9 +1,12 @@
 //! Command-line interface: argument types and dispatch. Every error is printed as one message
 //! naming the field and the allowed values, with exit code 2.
 
+mod bench;
+mod compare;
 mod error;
 mod listing;
 mod progress_bar;
+mod render;
 mod train;
 
 use std::path::PathBuf;
@@ -30,6 +33,13 @@ enum Command {
     Plugins,
     /// List the registered tasks with their dimensions.
     Tasks,
+    /// Draw a maze task top-down as PNG.
+    Render(render::RenderArgs),
+    /// Benchmarks: env, linear models, learner.
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
+    /// Run algorithms x seeds in parallel; write summary.csv, summary.md and a Fig. 4-style PNG.
+    Compare(compare::CompareArgs),
 }
 
 /// Where the config comes from, shared by `train` and `config`.
@@ -77,5 +87,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             Ok(())
         }
         Command::Tasks => listing::tasks(&registry),
+        Command::Render(a) => render::render(&registry, &a),
+        Command::Bench(c) => bench::bench(&registry, &c),
+        Command::Compare(a) => compare::compare(&registry, &a),
     }
 }

@@ -7,12 +7,15 @@
 //! [`training`]). The trainer drives this one env step at a time through [`Agent::act`] and
 //! [`Agent::observe`]. See `README.md` beside this file for the map from code to paper.
 
+pub mod bench;
 mod candidates;
 mod config;
 mod forward_phase;
 mod goals;
 mod labels;
 mod reset_phase;
+#[cfg(all(test, feature = "testing"))]
+mod tests;
 mod training;
 
 pub use candidates::Candidates;
@@ -71,6 +74,8 @@ struct Cursor {
     reset_len: u64,
     pending: Vec<AgentEvent>,
     phase_ended: bool,
+    /// Model refits skipped after a numeric failure.
+    numeric_failures: u64,
 }
 
 /// The RSA agent.
@@ -129,6 +134,7 @@ impl Rsa {
             reset_len: cfg.t_reset,
             pending: vec![],
             phase_ended: false,
+            numeric_failures: 0,
         };
         Ok(Self {
             b_f: LabelledPairs::new(spec.state_dim, spec.goal_dim, cfg.sie_capacity),
