@@ -52,10 +52,6 @@ pub struct SacConfig {
     pub gamma: f32,
     /// Polyak coefficient of the target critics (default: 0.005).
     pub tau: f32,
-    /// Gradient updates per env step, read by the agent driving the learner (default: 1).
-    pub updates_per_step: usize,
-    /// HER "future" relabelled goals per real goal, read by the agent's sampler (default: 4).
-    pub her_k: usize,
     /// Entropy temperature (default: `auto`, initial 1.0, target `-|A|`).
     pub temperature: Temperature,
     /// Lower clamp of the actor's log standard deviation (default: -20).
@@ -77,8 +73,6 @@ impl Default for SacConfig {
             batch_size: 256,
             gamma: 0.99,
             tau: 0.005,
-            updates_per_step: 1,
-            her_k: 4,
             temperature: Temperature::default(),
             log_std_min: -20.0,
             log_std_max: 2.0,
@@ -109,9 +103,6 @@ impl SacConfig {
         }
         if !(self.tau > 0.0 && self.tau <= 1.0) {
             return Err(config_error("sac.tau", self.tau, "must lie in (0, 1]"));
-        }
-        if self.updates_per_step == 0 {
-            return Err(config_error("sac.updates_per_step", self.updates_per_step, "must be at least 1"));
         }
         if self.log_std_min.is_nan() || self.log_std_max.is_nan() || self.log_std_min >= self.log_std_max {
             return Err(config_error(

@@ -159,11 +159,6 @@ impl Sac {
         &self.cfg
     }
 
-    /// Gradient updates per env step the driving agent should run.
-    pub fn updates_per_step(&self) -> usize {
-        self.cfg.updates_per_step
-    }
-
     /// The current temperature `alpha`.
     pub fn alpha(&self) -> f32 {
         self.log_alpha.exp()
