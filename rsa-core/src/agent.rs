@@ -1,7 +1,7 @@
 //! Algorithms as agents: they choose actions and learn from what the trainer records, but never
 //! touch the env (the trainer steps it, the supervisor resets it).
 
-use crate::{Error, Observation, Stats};
+use crate::{AgentProbe, Error, Observation, Stats};
 use serde::{Deserialize, Serialize};
 
 /// Which policy is acting.
@@ -114,6 +114,12 @@ pub trait Agent: Send {
 
     /// Restores [`Agent::save_state`].
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), Error>;
+
+    /// Read access to the learnt models (`I`, `psi`) for pictures such as `rsa viz`; `None`
+    /// (the default) when the agent has none to show.
+    fn probe(&mut self) -> Option<&mut dyn AgentProbe> {
+        None
+    }
 }
 
 /// Compile-time check that a type meets the bounds the loop needs.

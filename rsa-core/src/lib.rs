@@ -4,6 +4,7 @@
 //! `rsa-envs-bullet`, the registry and config in `rsa-plugins`, the CLI in the `rsa` facade.
 
 mod agent;
+mod agent_probe;
 pub mod algorithms;
 pub mod builtin;
 mod checkpoint;
@@ -25,6 +26,7 @@ pub mod testing;
 pub mod trainer;
 
 pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, assert_send};
+pub use agent_probe::{AgentProbe, assert_probe_shapes};
 pub use checkpoint::{Checkpoint, from_bytes, to_bytes};
 pub use data_request::DataRequest;
 pub use env::{Env, EnvFactory, Episode, Observation};

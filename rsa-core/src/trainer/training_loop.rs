@@ -246,19 +246,34 @@ impl Trainer {
 
     /// Restores the latest checkpoint under `run_dir/checkpoints`; returns its env step.
     pub fn resume_from(&mut self, run_dir: &Path) -> Result<u64, Error> {
+        let latest = Self::checkpoints(run_dir)?.pop().ok_or_else(|| {
+            Error::Checkpoint(format!("no checkpoint under {}", run_dir.join("checkpoints").display()))
+        })?;
+        self.load_checkpoint(&latest)
+    }
+
+    /// The complete checkpoint directories (`loop.json` and `agent.bin` present) under
+    /// `run_dir/checkpoints`, oldest first (their names sort by env step).
+    pub fn checkpoints(run_dir: &Path) -> Result<Vec<PathBuf>, Error> {
         let root = run_dir.join("checkpoints");
-        let latest = std::fs::read_dir(&root)
+        let mut dirs: Vec<PathBuf> = std::fs::read_dir(&root)
             .map_err(|e| Error::io(&root, e))?
             .filter_map(|e| e.ok())
             .map(|e| e.path())
             .filter(|p| p.join("loop.json").exists() && p.join("agent.bin").exists())
-            .max()
-            .ok_or_else(|| Error::Checkpoint(format!("no checkpoint under {}", root.display())))?;
-        let p = latest.join("loop.json");
+            .collect();
+        dirs.sort();
+        Ok(dirs)
+    }
+
+    /// Restores one checkpoint directory (`checkpoints/step_<N>`, as written by
+    /// [`Trainer::save_checkpoint`]): agent, env state, supervisor and counters; returns its env step.
+    pub fn load_checkpoint(&mut self, dir: &Path) -> Result<u64, Error> {
+        let p = dir.join("loop.json");
         let bytes = std::fs::read(&p).map_err(|e| Error::io(&p, e))?;
         let state: LoopState =
             serde_json::from_slice(&bytes).map_err(|e| Error::Checkpoint(e.to_string()))?;
-        let p = latest.join("agent.bin");
+        let p = dir.join("agent.bin");
         let agent = std::fs::read(&p).map_err(|e| Error::io(&p, e))?;
         self.agent.load_state(&agent)?;
         self.env.set_state(&state.env_state)?;

@@ -12,6 +12,7 @@ mod config;
 mod forward_phase;
 mod goals;
 mod labels;
+mod probe;
 mod reset_phase;
 #[cfg(all(test, feature = "testing"))]
 mod tests;
@@ -25,8 +26,8 @@ use serde::{Deserialize, Serialize};
 
 use super::GoalPolicy;
 use crate::{
-    ActMode, Agent, AgentEvent, Error, Explorer, Feedback, GoalReward, Learner, Observation, Phase,
-    ReachabilityEstimator, ReplayBuffer, ResetCause, Rng, StepRecord, SuccessorFeatures, TaskInfo,
+    ActMode, Agent, AgentEvent, AgentProbe, Error, Explorer, Feedback, GoalReward, Learner, Observation,
+    Phase, ReachabilityEstimator, ReplayBuffer, ResetCause, Rng, StepRecord, SuccessorFeatures, TaskInfo,
     TransitionDims, from_bytes, stream, to_bytes,
 };
 
@@ -287,6 +288,10 @@ impl Agent for Rsa {
             rng: self.rng.clone(),
             cur: self.cur.clone(),
         })?)
+    }
+
+    fn probe(&mut self) -> Option<&mut dyn AgentProbe> {
+        Some(self)
     }
 
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), Error> {

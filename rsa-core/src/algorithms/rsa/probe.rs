@@ -1,0 +1,37 @@
+//! [`AgentProbe`] for RSA: `I` is the state information estimator, `psi` the reset policy's
+//! successor features, `lambda3` the threshold the abort test uses right now.
+
+use super::Rsa;
+use crate::{AgentProbe, assert_probe_shapes};
+
+impl AgentProbe for Rsa {
+    fn state_dim(&self) -> usize {
+        self.task.spec.state_dim
+    }
+
+    fn goal_dim(&self) -> usize {
+        self.task.spec.goal_dim
+    }
+
+    fn action_dim(&self) -> usize {
+        self.task.spec.action_dim
+    }
+
+    fn reachability(&mut self, states: &[f32], goals: &[f32], out: &mut [f32]) {
+        assert_probe_shapes(states, self.sie.state_dim(), goals, self.sie.goal_dim(), out);
+        self.sie.predict(states, goals, out);
+    }
+
+    fn successor_features(&mut self, states: &[f32], actions: &[f32], out: &mut [f32]) {
+        assert_probe_shapes(states, self.psi.state_dim(), actions, self.psi.action_dim(), out);
+        self.psi.predict(states, actions, out);
+    }
+
+    fn informative_band(&self) -> Option<(f32, f32)> {
+        Some((self.cfg.lambda1, self.cfg.lambda2))
+    }
+
+    fn abort_threshold(&self) -> Option<f32> {
+        self.lambda3()
+    }
+}
