@@ -9,3 +9,4 @@ pub use rsa_envs_bullet as envs;
 pub use rsa_models as models;
 pub use rsa_plugins as plugins;
 pub mod render;
+pub mod viz;

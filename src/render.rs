@@ -1,7 +1,7 @@
 //! Top-down pictures of a maze task: the maze (floor, walls, pits) first, then overlay layers in order.
 //!
-//! The same [`MazeCanvas`] and [`draw_maze`] carry later layers (curriculum heatmaps): draw the
-//! maze, then any number of [`Layer`]s on the same drawing area.
+//! The same [`MazeCanvas`] and [`draw_maze`] carry later layers ([`Layer::Heatmap`] for the
+//! curriculum maps of `rsa viz`): draw the maze, then any number of [`Layer`]s on the same area.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -34,6 +34,10 @@ impl Rgb {
     pub const ORANGE: Rgb = Rgb(255, 127, 14);
     /// Green, for start states.
     pub const GREEN: Rgb = Rgb(44, 160, 44);
+    /// Red, for marked cells and true traps.
+    pub const RED: Rgb = Rgb(214, 39, 40);
+    /// White.
+    pub const WHITE: Rgb = Rgb(255, 255, 255);
 
     fn color(self) -> RGBColor {
         RGBColor(self.0, self.1, self.2)
@@ -62,6 +66,50 @@ pub enum Layer {
         /// Disc radius in metres (0.1 = the point agent's size).
         radius: f32,
     },
+    /// Rectangle outlines `[x0, y0, x1, y1]`, e.g. the true pits over a heatmap.
+    Boxes {
+        /// The rectangles.
+        rects: Vec<[f32; 4]>,
+        /// Line colour.
+        color: Rgb,
+        /// Line width in pixels.
+        width: u32,
+    },
+    /// A grid of values in `[0, 1]` over a box, coloured by [`colormap`]; `NaN` cells stay
+    /// undrawn (walls), values outside `[0, 1]` are clamped for colour only. Cells whose value
+    /// lies in `mark` (inclusive) are outlined in `mark_color`.
+    Heatmap {
+        /// The covered box `[x0, y0, x1, y1]`.
+        area: [f32; 4],
+        /// Cells along x.
+        cols: usize,
+        /// Cells along y.
+        rows: usize,
+        /// `rows x cols` values, row-major, row 0 at the bottom (`y0`).
+        values: Vec<f32>,
+        /// The marked range `[lo, hi]` (e.g. the informative band `[lambda1, lambda2]`).
+        mark: Option<[f32; 2]>,
+        /// Outline colour of marked cells.
+        mark_color: Rgb,
+    },
+}
+
+/// The colour of `v` in `[0, 1]` (clamped): a viridis-like ramp, dark purple (0) through
+/// teal to yellow (1).
+pub fn colormap(v: f32) -> Rgb {
+    const STOPS: [(f32, [f32; 3]); 5] = [
+        (0.0, [68.0, 1.0, 84.0]),
+        (0.25, [59.0, 82.0, 139.0]),
+        (0.5, [33.0, 145.0, 140.0]),
+        (0.75, [94.0, 201.0, 98.0]),
+        (1.0, [253.0, 231.0, 37.0]),
+    ];
+    let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+    let i = STOPS.iter().position(|s| s.0 >= v).unwrap_or(STOPS.len() - 1).max(1);
+    let ((a, ca), (b, cb)) = (STOPS[i - 1], STOPS[i]);
+    let t = (v - a) / (b - a);
+    let c = |k: usize| (ca[k] + t * (cb[k] - ca[k])).round() as u8;
+    Rgb(c(0), c(1), c(2))
 }
 
 /// The layers drawn over the maze, first to last.
@@ -91,6 +139,17 @@ impl Overlay {
             let (points, radius) = match layer {
                 Layer::Trajectory { points, .. } => (points, 0.0),
                 Layer::Points { points, radius, .. } => (points, *radius),
+                Layer::Boxes { rects, .. } => {
+                    if let Some(r) = rects.iter().find(|r| r.iter().any(|v| !v.is_finite())) {
+                        return Err(RenderError::Invalid(format!("layer {i}: box {r:?} is not finite")));
+                    }
+                    continue;
+                }
+                Layer::Heatmap { area, cols, rows, values, mark, .. } => {
+                    validate_heatmap(*area, *cols, *rows, values, *mark)
+                        .map_err(|e| RenderError::Invalid(format!("layer {i}: {e}")))?;
+                    continue;
+                }
             };
             if !(radius.is_finite() && radius >= 0.0) {
                 return Err(RenderError::Invalid(format!(
@@ -110,6 +169,30 @@ impl Overlay {
         self.layers.push(Layer::Points { points, color, radius });
         self
     }
+}
+
+fn validate_heatmap(
+    area: [f32; 4],
+    cols: usize,
+    rows: usize,
+    values: &[f32],
+    mark: Option<[f32; 2]>,
+) -> Result<(), String> {
+    if !(area.iter().all(|v| v.is_finite()) && area[0] < area[2] && area[1] < area[3]) {
+        return Err(format!("heatmap box {area:?} must be finite with x0 < x1 and y0 < y1"));
+    }
+    if cols == 0 || rows == 0 || values.len() != cols * rows {
+        return Err(format!(
+            "heatmap has {} values for {rows} x {cols} cells (need rows x cols > 0)",
+            values.len()
+        ));
+    }
+    if let Some([lo, hi]) = mark
+        && (lo.is_nan() || hi.is_nan() || lo > hi)
+    {
+        return Err(format!("heatmap mark [{lo}, {hi}] must have lo <= hi"));
+    }
+    Ok(())
 }
 
 /// Drawing failed.
@@ -222,6 +305,42 @@ pub fn draw_layer<DB: DrawingBackend>(
             for p in points {
                 area.draw(&Circle::new(canvas.to_pixel(p[0], p[1]), px, color.color().filled()))
                     .map_err(&err)?;
+            }
+        }
+        Layer::Boxes { rects, color, width } => {
+            for r in rects {
+                let r = WorldRect::new(r[0], r[1], r[2], r[3]);
+                area.draw(&Rectangle::new(canvas.rect(&r), color.color().stroke_width(*width)))
+                    .map_err(&err)?;
+            }
+        }
+        Layer::Heatmap { area: b, cols, rows, values, mark, mark_color } => {
+            validate_heatmap(*b, *cols, *rows, values, *mark).map_err(RenderError::Invalid)?;
+            let (dx, dy) = ((b[2] - b[0]) / *cols as f32, (b[3] - b[1]) / *rows as f32);
+            let cell = |r: usize, c: usize| {
+                let (x0, y0) = (b[0] + c as f32 * dx, b[1] + r as f32 * dy);
+                canvas.rect(&WorldRect::new(x0, y0, x0 + dx, y0 + dy))
+            };
+            for r in 0..*rows {
+                for c in 0..*cols {
+                    let v = values[r * cols + c];
+                    if !v.is_nan() {
+                        area.draw(&Rectangle::new(cell(r, c), colormap(v).color().filled())).map_err(&err)?;
+                    }
+                }
+            }
+            if let Some([lo, hi]) = mark {
+                for r in 0..*rows {
+                    for c in 0..*cols {
+                        let v = values[r * cols + c];
+                        if v >= *lo && v <= *hi {
+                            let [(x0, y0), (x1, y1)] = cell(r, c);
+                            let inner = [(x0, y0), (x1 - 1, y1 - 1)];
+                            area.draw(&Rectangle::new(inner, mark_color.color().stroke_width(1)))
+                                .map_err(&err)?;
+                        }
+                    }
+                }
             }
         }
     }

@@ -4,9 +4,11 @@
 mod bench;
 mod error;
 mod listing;
+mod plot;
 mod progress_bar;
 mod render;
 mod train;
+mod viz;
 
 use std::path::PathBuf;
 
@@ -34,6 +36,10 @@ enum Command {
     Tasks,
     /// Draw a maze task top-down as PNG.
     Render(render::RenderArgs),
+    /// Maps of I and psi per checkpoint of a maze run (paper Fig. 5 and 6), as PNG.
+    Viz(viz::VizArgs),
+    /// Success rate and manual resets against env steps for runs (paper Fig. 4), as PNG.
+    Plot(plot::PlotArgs),
     /// Benchmarks: env, linear models, learner.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -86,5 +92,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Tasks => listing::tasks(&registry),
         Command::Render(a) => render::render(&registry, &a),
         Command::Bench(c) => bench::bench(&registry, &c),
+        Command::Viz(a) => viz::viz(&registry, &a),
+        Command::Plot(a) => plot::plot(&a),
     }
 }

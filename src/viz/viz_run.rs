@@ -1,0 +1,113 @@
+//! `rsa viz RUN_DIR`: rebuild the run from its `config.toml`, load checkpoints one by one and
+//! draw their maps into one PNG.
+
+use std::path::{Path, PathBuf};
+
+use rsa_core::trainer::Trainer;
+use rsa_envs_bullet::{MazeLayout, POINT_IMAZE, POINT_IMAZE_TRAP, PointMazeConfig, PointMazeFactory};
+use rsa_plugins::{Experiment, ExperimentConfig, PluginKind, Registry};
+
+use super::{
+    CheckpointMaps, DEFAULT_RESOLUTION, StateGrid, Thresholds, VizError, VizPoints, draw_viz_figure,
+    probe_maps,
+};
+
+/// Options of [`viz_run`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct VizOptions {
+    /// Output directory (default: `RUN_DIR/viz`).
+    pub out: Option<PathBuf>,
+    /// At most this many checkpoints, evenly spaced, first and last included (default: 4; 0 = all).
+    pub max_checkpoints: usize,
+    /// Grid cell side in metres (default: 0.1).
+    pub resolution: f32,
+    /// The fixed goals and start state.
+    pub points: VizPoints,
+}
+
+impl Default for VizOptions {
+    fn default() -> Self {
+        Self { out: None, max_checkpoints: 4, resolution: DEFAULT_RESOLUTION, points: VizPoints::default() }
+    }
+}
+
+/// What [`viz_run`] produced.
+#[derive(Debug, Clone)]
+pub struct VizOutput {
+    /// The PNG written.
+    pub png: PathBuf,
+    /// The grid the maps are on.
+    pub grid: StateGrid,
+    /// The maps, one entry per checkpoint shown, oldest first.
+    pub checkpoints: Vec<CheckpointMaps>,
+}
+
+/// Up to `max` of `n` indices, evenly spaced with the first and last included (`max = 0`: all).
+pub fn evenly_spaced(n: usize, max: usize) -> Vec<usize> {
+    if max == 0 || n <= max {
+        return (0..n).collect();
+    }
+    if max == 1 {
+        return vec![n - 1];
+    }
+    let mut v: Vec<usize> = (0..max).map(|i| (i * (n - 1) + (max - 1) / 2) / (max - 1)).collect();
+    v.dedup();
+    v
+}
+
+/// The maze of a point-maze task section (resolved parameters).
+pub fn maze_of(cfg: &ExperimentConfig, registry: &Registry) -> Result<MazeLayout, VizError> {
+    let task = cfg.task.kind.as_str();
+    if task != POINT_IMAZE && task != POINT_IMAZE_TRAP {
+        return Err(VizError::Unsupported(format!(
+            "rsa viz draws maze tasks ({POINT_IMAZE}, {POINT_IMAZE_TRAP}); this run's task is \"{task}\""
+        )));
+    }
+    let resolved = registry.resolve(PluginKind::Task, "task", &cfg.task)?;
+    let pm: PointMazeConfig = resolved.try_into().map_err(|e: toml::de::Error| {
+        VizError::Unsupported(format!("config.toml [task]: {}", e.message()))
+    })?;
+    let f = PointMazeFactory::new(task, pm).map_err(|e| rsa_plugins::PluginError::build(task, e))?;
+    Ok(f.layout().clone())
+}
+
+/// The run's resolved config.
+pub fn load_run_config(run_dir: &Path, registry: &Registry) -> Result<ExperimentConfig, VizError> {
+    let p = run_dir.join("config.toml");
+    let text = std::fs::read_to_string(&p).map_err(|e| VizError::io(&p, e))?;
+    Ok(ExperimentConfig::load(&text, &[], registry)?)
+}
+
+/// Draws the maps of (up to `opts.max_checkpoints`) checkpoints of the run in `run_dir` into
+/// `<out>/viz.png`.
+pub fn viz_run(run_dir: &Path, registry: &Registry, opts: &VizOptions) -> Result<VizOutput, VizError> {
+    let cfg = load_run_config(run_dir, registry)?;
+    let layout = maze_of(&cfg, registry)?;
+    let thresholds = Thresholds::from_params(&cfg.algorithm.params)?;
+    let all = Trainer::checkpoints(run_dir)?;
+    if all.is_empty() {
+        return Err(VizError::Unsupported(format!(
+            "{}: no checkpoints; train with --set train.checkpoint_every=N",
+            run_dir.join("checkpoints").display()
+        )));
+    }
+    let grid = StateGrid::new(&layout, opts.resolution);
+    let mut exp = Experiment::build(&cfg, registry, None, false)?;
+    let mut checkpoints = vec![];
+    for i in evenly_spaced(all.len(), opts.max_checkpoints) {
+        let env_step = exp.trainer.load_checkpoint(&all[i])?;
+        let agent = exp.trainer.agent_mut();
+        let name = agent.name().to_string();
+        let probe = agent.probe().ok_or_else(|| {
+            VizError::Unsupported(format!(
+                "agent \"{name}\" exposes no I / psi models to draw (Agent::probe)"
+            ))
+        })?;
+        checkpoints.push(probe_maps(probe, &grid, &thresholds, &opts.points, env_step)?);
+    }
+    let out = opts.out.clone().unwrap_or_else(|| run_dir.join("viz"));
+    std::fs::create_dir_all(&out).map_err(|e| VizError::io(&out, e))?;
+    let png = out.join("viz.png");
+    draw_viz_figure(&layout, &grid, &checkpoints, &png)?;
+    Ok(VizOutput { png, grid, checkpoints })
+}
