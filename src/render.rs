@@ -453,4 +453,47 @@ mod tests {
         );
         std::fs::remove_dir_all(&dir).ok();
     }
+
+    #[test]
+    fn heatmap_colours_cells_skips_nan_and_outlines_marked_cells() {
+        let f = PointMazeFactory::new("point-imaze", PointMazeConfig::default()).expect("factory");
+        // A 2 x 5 grid of 1 m cells over the bottom two rows of the interior; row 1, col 0 is a wall.
+        let values = vec![0.0, 0.25, 0.5, 1.0, 2.0, f32::NAN, 0.5, 0.5, 0.5, 0.5];
+        let layer = Layer::Heatmap {
+            area: [0.0, 0.0, 5.0, 2.0],
+            cols: 5,
+            rows: 2,
+            values,
+            mark: Some([0.2, 0.3]),
+            mark_color: Rgb::RED,
+        };
+        let overlay = Overlay { layers: vec![layer] };
+        let (buf, (w, _)) = render_maze_rgb(f.layout(), &overlay, 20.0).expect("render");
+        let canvas = MazeCanvas::new(f.layout(), 20.0).expect("canvas");
+        let at = |x: f32, y: f32| {
+            let (px, py) = canvas.to_pixel(x, y);
+            let i = 3 * (py as usize * w as usize + px as usize);
+            Rgb(buf[i], buf[i + 1], buf[i + 2])
+        };
+        assert_eq!(at(0.5, 0.5), colormap(0.0));
+        assert_eq!(at(2.5, 0.5), colormap(0.5));
+        assert_eq!(at(3.5, 0.5), colormap(1.0));
+        assert_eq!(at(4.5, 0.5), colormap(1.0), "values above 1 are clamped for colour");
+        assert_eq!(at(1.5, 0.5), colormap(0.25), "inside a marked cell: its colour");
+        assert_eq!(at(1.02, 0.5), Rgb::RED, "edge of the marked cell 0.25 in [0.2, 0.3]");
+        assert_eq!(at(2.02, 0.5), colormap(0.5), "an unmarked cell has no outline");
+        assert_eq!(at(0.5, 1.5), Rgb(WALL.0, WALL.1, WALL.2), "NaN cell: the wall underneath stays");
+        assert_ne!(colormap(0.0), colormap(1.0));
+        let bad = Overlay {
+            layers: vec![Layer::Heatmap {
+                area: [0.0, 0.0, 1.0, 1.0],
+                cols: 2,
+                rows: 2,
+                values: vec![0.0; 3],
+                mark: None,
+                mark_color: Rgb::RED,
+            }],
+        };
+        assert!(matches!(render_maze_rgb(f.layout(), &bad, 20.0), Err(RenderError::Invalid(_))));
+    }
 }

@@ -1,0 +1,155 @@
+//! `rsa viz` and `rsa plot` on a tiny real run: RSA on point-imaze, 600 env steps, checkpoints at
+//! 300 and 600, trained once per test binary and shared.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use rsa::plugins::{Experiment, ExperimentConfig, Registry};
+use rsa::viz::{
+    CURVES_SIZE, MapKind, VizError, VizOptions, evenly_spaced, load_run_config, maze_of, plot_runs,
+    viz_figure_size, viz_run,
+};
+
+const TINY_RSA: &str = r#"
+seed = 5
+[train]
+steps = 600
+eval_every = 300
+checkpoint_every = 300
+[eval]
+episodes = 4
+horizon = 30
+[task]
+kind = "point-imaze"
+[algorithm]
+kind = "rsa"
+t_forward = 30
+t_reset = 30
+sf_warmup = 100
+sf_refit_every = 100
+sie_warmup = 50
+sie_refit_every = 100
+forward = { warmup = 100 }
+reset = { warmup = 100 }
+[forward_policy]
+kind = "sac"
+batch_size = 32
+actor = { hidden = [16, 16] }
+critic = { hidden = [16, 16] }
+[reset_policy]
+kind = "sac"
+batch_size = 32
+actor = { hidden = [16, 16] }
+critic = { hidden = [16, 16] }
+[estimator]
+kind = "logistic-sie"
+[successor_features]
+kind = "linear-sf"
+[explorer]
+kind = "count"
+"#;
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let b = std::fs::read(path).expect("png written");
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{} is a PNG", path.display());
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    (be(16), be(20))
+}
+
+/// The shared run directory (trained on first use).
+fn run() -> &'static Path {
+    static RUN: OnceLock<PathBuf> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("rsa-test-viz-run-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let reg = Registry::with_builtins();
+        let cfg = ExperimentConfig::load(TINY_RSA, &[], &reg).expect("config");
+        let mut exp = Experiment::build(&cfg, &reg, Some(&dir), false).expect("build");
+        exp.trainer.run(&mut ()).expect("train");
+        dir
+    })
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rsa-test-viz-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn viz_draws_every_checkpoint_with_i_in_unit_range_and_not_constant() {
+    let reg = Registry::with_builtins();
+    let out_dir = tempdir("out");
+    let opts = VizOptions { out: Some(out_dir.clone()), ..VizOptions::default() };
+    let out = viz_run(run(), &reg, &opts).expect("viz");
+    assert_eq!(out.png, out_dir.join("viz.png"));
+    assert_eq!(out.checkpoints.iter().map(|c| c.env_step).collect::<Vec<_>>(), vec![300, 600]);
+    let layout = maze_of(&load_run_config(run(), &reg).expect("config"), &reg).expect("maze");
+    assert_eq!(png_size(&out.png), viz_figure_size(&layout, 2, 4).expect("size"));
+    assert_eq!(png_size(&out.png), (2 * 420, 4 * 340), "7 x 5 m panels at 60 px/m plus titles");
+    let g = &out.grid;
+    assert_eq!((g.cols, g.rows), (50, 30), "0.1 m cells over the 5 x 3 m interior");
+    assert_eq!(g.centres.len(), 50 * 10 + 10 * 10 + 50 * 10, "the I's free area: two rows and the stem");
+    let last = out.checkpoints.last().expect("a checkpoint");
+    assert_eq!(last.band, [0.2, 0.8], "lambda1, lambda2 from config.toml (defaults)");
+    assert_eq!(last.maps.len(), 4);
+    for c in &out.checkpoints {
+        for m in &c.maps {
+            let free: Vec<f32> = m.raw.iter().copied().filter(|v| !v.is_nan()).collect();
+            assert_eq!(free.len(), g.centres.len(), "one value per free cell, NaN at walls");
+            assert!(free.iter().all(|v| v.is_finite()), "{:?}: finite values", m.kind);
+            assert!(m.shown.iter().filter(|v| !v.is_nan()).all(|v| *v <= 1.0), "shown on a [0, 1] scale");
+            if m.kind != MapKind::Psi {
+                assert!(free.iter().all(|v| (0.0..=1.0).contains(v)), "{:?}: I in [0, 1]", m.kind);
+            }
+        }
+    }
+    for m in last.maps.iter().filter(|m| m.kind != MapKind::Psi) {
+        let (lo, hi) =
+            m.raw.iter().filter(|v| !v.is_nan()).fold((1.0f32, 0.0f32), |(a, b), v| (a.min(*v), b.max(*v)));
+        assert!(hi - lo > 1e-3, "{:?}: I varies over the maze (min {lo}, max {hi})", m.kind);
+    }
+    assert!(last.lambda3.is_finite() && last.psi_max.is_finite());
+}
+
+#[test]
+fn viz_of_fewer_columns_keeps_the_last_checkpoint() {
+    let reg = Registry::with_builtins();
+    let opts = VizOptions { out: Some(tempdir("one")), max_checkpoints: 1, ..VizOptions::default() };
+    let out = viz_run(run(), &reg, &opts).expect("viz");
+    assert_eq!(out.checkpoints.iter().map(|c| c.env_step).collect::<Vec<_>>(), vec![600]);
+    assert_eq!(png_size(&out.png), (420, 4 * 340));
+}
+
+#[test]
+fn viz_refuses_a_run_without_checkpoints_or_without_a_maze() {
+    let reg = Registry::with_builtins();
+    let dir = tempdir("nockpt");
+    std::fs::create_dir_all(dir.join("checkpoints")).expect("dir");
+    std::fs::copy(run().join("config.toml"), dir.join("config.toml")).expect("copy");
+    let err = viz_run(&dir, &reg, &VizOptions::default()).expect_err("no checkpoints");
+    assert!(matches!(err, VizError::Unsupported(ref m) if m.contains("checkpoint_every")), "{err}");
+    let toy = ExperimentConfig::load(&TINY_RSA.replace("\"point-imaze\"", "\"toy-room\""), &[], &reg)
+        .expect("toy config");
+    std::fs::write(dir.join("config.toml"), toy.to_toml().expect("toml")).expect("write");
+    let err = viz_run(&dir, &reg, &VizOptions::default()).expect_err("not a maze");
+    assert!(matches!(err, VizError::Unsupported(ref m) if m.contains("toy-room")), "{err}");
+}
+
+#[test]
+fn plot_draws_the_curves_of_runs() {
+    let out = tempdir("plot").with_extension("png");
+    plot_runs(&[run(), run()], &out).expect("plot");
+    assert_eq!(png_size(&out), CURVES_SIZE);
+    assert!(matches!(plot_runs(&[], &out), Err(VizError::Unsupported(_))));
+    assert!(matches!(plot_runs(&[Path::new("/nonexistent/run")], &out), Err(VizError::Core(_))));
+}
+
+#[test]
+fn checkpoints_are_picked_evenly_with_first_and_last() {
+    assert_eq!(evenly_spaced(3, 4), vec![0, 1, 2]);
+    assert_eq!(evenly_spaced(10, 4), vec![0, 3, 6, 9]);
+    assert_eq!(evenly_spaced(5, 0), vec![0, 1, 2, 3, 4]);
+    assert_eq!(evenly_spaced(5, 1), vec![4]);
+    assert_eq!(evenly_spaced(5, 2), vec![0, 4]);
+}
