@@ -2,6 +2,7 @@
 //! naming the field and the allowed values, with exit code 2.
 
 mod bench;
+mod compare;
 mod error;
 mod listing;
 mod plot;
@@ -43,6 +44,8 @@ enum Command {
     /// Benchmarks: env, linear models, learner.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
+    /// Run algorithms x seeds in parallel; write summary.csv, summary.md and a Fig. 4-style PNG.
+    Compare(compare::CompareArgs),
 }
 
 /// Where the config comes from, shared by `train` and `config`.
@@ -94,5 +97,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Bench(c) => bench::bench(&registry, &c),
         Command::Viz(a) => viz::viz(&registry, &a),
         Command::Plot(a) => plot::plot(&a),
+        Command::Compare(a) => compare::compare(&registry, &a),
     }
 }

@@ -1,5 +1,6 @@
 //! Registration of every built-in plugin, one file per crate of origin.
 
+mod baselines;
 mod bullet;
 mod core;
 mod linear;
@@ -13,6 +14,7 @@ pub fn register_all(r: &mut Registry) -> Result<(), PluginError> {
     core::register(r)?;
     bullet::register(r)?;
     rsa::register(r)?;
+    baselines::register(r)?;
     linear::register(r)?;
     neural::register(r)?;
     Ok(())
