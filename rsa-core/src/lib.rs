@@ -7,7 +7,7 @@ mod agent;
 mod agent_probe;
 pub mod algorithms;
 pub mod builtin;
-mod checkpoint;
+pub(crate) mod checkpoint;
 mod data_request;
 mod env;
 mod error;
@@ -27,7 +27,7 @@ pub mod trainer;
 
 pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, assert_send};
 pub use agent_probe::{AgentProbe, assert_probe_shapes};
-pub use checkpoint::{Checkpoint, from_bytes, to_bytes};
+pub use checkpoint::{Checkpoint, bytes_b64, from_bytes, to_bytes};
 pub use data_request::DataRequest;
 pub use env::{Env, EnvFactory, Episode, Observation};
 pub use error::{EnvError, Error, ModelError};

@@ -63,6 +63,16 @@ pub fn train(registry: &Registry, args: &TrainArgs) -> Result<(), CliError> {
         if args.quiet { Box::new(()) } else { Box::new(Bar::new(cfg.train.steps, start)) };
     let summary = exp.trainer.run(bar.as_mut())?;
     print_summary(&summary);
+    // The Fig. 4 layout of this run: success rate and cumulative manual resets.
+    let curves = out.join("curves.png");
+    match rsa::viz::plot_runs(&[out.as_path()], &curves) {
+        Ok(()) => println!(
+            "curves           {}  (rsa viz {} draws the I and psi maps)",
+            curves.display(),
+            out.display()
+        ),
+        Err(e) => eprintln!("warning: no curves plot: {e}"),
+    }
     Ok(())
 }
 

@@ -64,6 +64,7 @@ pub struct GoalPolicy {
 
 #[derive(Serialize, Deserialize)]
 struct GoalPolicyState {
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     learner: Vec<u8>,
     buffer: ReplayBuffer,
     rng: Rng,

@@ -39,6 +39,7 @@ pub struct RandomGoals {
 
 #[derive(Serialize, Deserialize)]
 struct State {
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     policy: Vec<u8>,
     rng: Rng,
     goal: Vec<f32>,

@@ -33,6 +33,7 @@ pub struct Transition<'a> {
 /// Rollouts are the phases of the reset-free loop; [`ReplayBuffer::end_rollout`] closes one. HER's
 /// "future" strategy draws relabelled goals from later transitions of the same rollout.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "Stored", from = "Stored")]
 pub struct ReplayBuffer {
     dims: TransitionDims,
     capacity: usize,
@@ -50,6 +51,85 @@ pub struct ReplayBuffer {
     rollout_end: Vec<u64>,
     /// Absolute index where the open rollout began.
     open_start: u64,
+}
+
+/// The checkpoint form: only the filled rows are written (a young buffer is mostly empty).
+#[derive(Serialize, Deserialize)]
+struct Stored {
+    dims: TransitionDims,
+    capacity: usize,
+    total: u64,
+    open_start: u64,
+    states: Vec<f32>,
+    actions: Vec<f32>,
+    rewards: Vec<f32>,
+    extra: Vec<f32>,
+    next_states: Vec<f32>,
+    goals: Vec<f32>,
+    next_achieved: Vec<f32>,
+    dones: Vec<f32>,
+    rollout_end: Vec<u64>,
+}
+
+impl From<ReplayBuffer> for Stored {
+    fn from(mut b: ReplayBuffer) -> Self {
+        let n = b.len();
+        let d = b.dims;
+        b.states.truncate(n * d.state);
+        b.next_states.truncate(n * d.state);
+        b.actions.truncate(n * d.action);
+        b.goals.truncate(n * d.goal);
+        b.next_achieved.truncate(n * d.goal);
+        for v in [&mut b.rewards, &mut b.extra, &mut b.dones] {
+            v.truncate(n);
+        }
+        b.rollout_end.truncate(n);
+        Stored {
+            dims: d,
+            capacity: b.capacity,
+            total: b.total,
+            open_start: b.open_start,
+            states: b.states,
+            actions: b.actions,
+            rewards: b.rewards,
+            extra: b.extra,
+            next_states: b.next_states,
+            goals: b.goals,
+            next_achieved: b.next_achieved,
+            dones: b.dones,
+            rollout_end: b.rollout_end,
+        }
+    }
+}
+
+impl From<Stored> for ReplayBuffer {
+    fn from(mut s: Stored) -> Self {
+        let (c, d) = (s.capacity.max(1), s.dims);
+        s.states.resize(c * d.state, 0.0);
+        s.next_states.resize(c * d.state, 0.0);
+        s.actions.resize(c * d.action, 0.0);
+        s.goals.resize(c * d.goal, 0.0);
+        s.next_achieved.resize(c * d.goal, 0.0);
+        for v in [&mut s.rewards, &mut s.extra, &mut s.dones] {
+            v.resize(c, 0.0);
+        }
+        s.rollout_end.resize(c, u64::MAX);
+        ReplayBuffer {
+            dims: d,
+            capacity: c,
+            total: s.total,
+            states: s.states,
+            actions: s.actions,
+            rewards: s.rewards,
+            extra: s.extra,
+            next_states: s.next_states,
+            goals: s.goals,
+            next_achieved: s.next_achieved,
+            dones: s.dones,
+            rollout_end: s.rollout_end,
+            open_start: s.open_start,
+        }
+    }
 }
 
 impl ReplayBuffer {

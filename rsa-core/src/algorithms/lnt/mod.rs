@@ -68,7 +68,9 @@ pub struct Lnt {
 
 #[derive(Serialize, Deserialize)]
 struct LntState {
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     pi_f: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     pi_r: Vec<u8>,
     goals: GoalSource,
     rng: Rng,

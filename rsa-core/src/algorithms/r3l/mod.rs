@@ -70,8 +70,11 @@ pub struct R3l {
 
 #[derive(Serialize, Deserialize)]
 struct R3lState {
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     pi_f: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     pi_p: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     explorer: Vec<u8>,
     goals: GoalSource,
     rng: Rng,

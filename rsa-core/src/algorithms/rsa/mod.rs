@@ -100,10 +100,15 @@ pub struct Rsa {
 
 #[derive(Serialize, Deserialize)]
 struct RsaState {
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     pi_f: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     pi_r: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     sie: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     psi: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
     explorer: Vec<u8>,
     b_f: LabelledPairs,
     sf_data: ReplayBuffer,
