@@ -23,9 +23,14 @@ deps:
 build: deps
 	$(CARGO) build --release --locked
 
-## Trains RSA on PointIMaze-Trap from the embedded default config.
+DEMO_OUT ?= runs/demo
+
+## Trains RSA on PointIMaze-Trap from the embedded default config (into $(DEMO_OUT), replaced on
+## each run), then draws the curves and the I / psi heatmaps.
 demo: build
-	./target/release/rsa train $(DEMO_ARGS)
+	rm -rf $(DEMO_OUT)
+	./target/release/rsa train --out $(DEMO_OUT) $(DEMO_ARGS)
+	./target/release/rsa viz $(DEMO_OUT)
 
 fmt:
 	$(CARGO) fmt --all -- --check
@@ -36,8 +41,14 @@ lint:
 unit:
 	$(CARGO) test --workspace --release --locked
 
-## Format, lint, and every test of the workspace (release profile: the learning tests need it).
-test: deps fmt lint unit
+## The Bullet FFI layer under valgrind: a short smoke binary must run with 0 errors, 0 leaks.
+valgrind:
+	$(CARGO) build --release --locked -p rsa-envs-bullet --example valgrind_smoke
+	valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+	  ./target/release/examples/valgrind_smoke
+
+## Format, lint, every test of the workspace (release profile: the learning tests need it), valgrind.
+test: deps fmt lint unit valgrind
 
 clean:
 	$(CARGO) clean
