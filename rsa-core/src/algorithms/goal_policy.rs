@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    ActMode, Error, GoalReward, Learner, ModelError, Relabel, ReplayBuffer, Rng, Stats, Transition,
-    TransitionBatch, TransitionDims, from_bytes, to_bytes,
+    ActMode, Error, GoalReward, Learner, ModelError, Relabel, ReplayBuffer, Rng, Stats, StepRecord,
+    Transition, TransitionBatch, TransitionDims, from_bytes, to_bytes,
 };
 
 /// Configuration of a [`GoalPolicy`].
@@ -113,6 +113,28 @@ impl GoalPolicy {
     /// Closes the current rollout (HER's future goals stop there).
     pub fn end_rollout(&mut self) {
         self.buffer.end_rollout();
+    }
+
+    /// Records a goal-reaching step toward `goal` (the sparse reward of `m(s')`, terminal on
+    /// success) and runs the updates it owes. Returns the update statistics and whether `goal` was
+    /// reached. The forward phase of every algorithm is this step.
+    pub fn learn_goal_step(
+        &mut self,
+        step: &StepRecord<'_>,
+        goal: &[f32],
+    ) -> Result<(Stats, bool), ModelError> {
+        let (reward, done) = self.reward.evaluate(&step.next_obs.achieved_goal, goal);
+        self.buffer.push(&Transition {
+            state: &step.obs.state,
+            action: step.action,
+            reward,
+            extra_reward: 0.0,
+            next_state: &step.next_obs.state,
+            goal,
+            next_achieved: &step.next_obs.achieved_goal,
+            done: done > 0.0,
+        });
+        Ok((self.train_step()?, done > 0.0))
     }
 
     /// Runs the updates owed at the update-to-data ratio for one recorded step.

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::{GoalPolicy, GoalPolicyConfig};
 use crate::{
     ActMode, Agent, AgentEvent, Error, Feedback, GoalReward, Learner, Observation, Phase, ResetCause, Rng,
-    StepRecord, TaskInfo, Transition, from_bytes, to_bytes,
+    StepRecord, TaskInfo, from_bytes, to_bytes,
 };
 
 /// Configuration of [`RandomGoals`].
@@ -103,20 +103,10 @@ impl Agent for RandomGoals {
     }
     fn observe(&mut self, s: StepRecord<'_>) -> Result<Feedback, Error> {
         let mut fb = Feedback::default();
-        let (r, done) = self.policy.reward().evaluate(&s.next_obs.achieved_goal, &self.goal);
-        self.policy.record(&Transition {
-            state: &s.obs.state,
-            action: s.action,
-            reward: r,
-            extra_reward: 0.0,
-            next_state: &s.next_obs.state,
-            goal: &self.goal,
-            next_achieved: &s.next_obs.achieved_goal,
-            done: done > 0.0,
-        });
-        fb.stats = self.policy.train_step()?;
+        let (stats, reached) = self.policy.learn_goal_step(&s, &self.goal)?;
+        fb.stats = stats;
         self.t += 1;
-        if done > 0.0 || self.t >= self.cfg.horizon {
+        if reached || self.t >= self.cfg.horizon {
             self.policy.end_rollout();
             fb.phase_ended = true;
             self.new_goal(&mut fb);

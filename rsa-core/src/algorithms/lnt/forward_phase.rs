@@ -3,7 +3,7 @@
 //! and hands control to the reset policy (LNT Sec. 4, "early aborts").
 
 use super::Lnt;
-use crate::{AgentEvent, Error, ModelError, Observation, Phase, Stats, StepRecord, Transition};
+use crate::{AgentEvent, Error, ModelError, Observation, Phase, Stats, StepRecord};
 
 impl Lnt {
     /// The reset critic's value of the forward action, or `None` while it is not trusted
@@ -43,20 +43,9 @@ impl Lnt {
     /// One forward transition: sparse goal reward, HER replay, an update; ends the episode on
     /// success or `T_forward`, then the reset policy takes over.
     pub(super) fn forward_step(&mut self, step: &StepRecord<'_>) -> Result<Stats, Error> {
-        let (reward, done) = self.pi_f.reward().evaluate(&step.next_obs.achieved_goal, &self.cur.g_k);
-        self.pi_f.record(&Transition {
-            state: &step.obs.state,
-            action: step.action,
-            reward,
-            extra_reward: 0.0,
-            next_state: &step.next_obs.state,
-            goal: &self.cur.g_k,
-            next_achieved: &step.next_obs.achieved_goal,
-            done: done > 0.0,
-        });
+        let (stats, reached) = self.pi_f.learn_goal_step(step, &self.cur.g_k)?;
         self.cur.t += 1;
-        let stats = self.pi_f.train_step()?;
-        let reason = if done > 0.0 {
+        let reason = if reached {
             Some("success")
         } else if self.cur.t >= self.cfg.t_forward {
             Some("t_forward")

@@ -2,25 +2,14 @@
 //! controller left it, until success or `T_forward`; then the perturbation phase begins.
 
 use super::{EPISODES_RULE, R3l};
-use crate::{Error, Phase, Stats, StepRecord, Transition};
+use crate::{Error, Phase, Stats, StepRecord};
 
 impl R3l {
     /// One forward transition (sparse goal reward, HER replay, an update) and the episode's end.
     pub(super) fn forward_step(&mut self, step: &StepRecord<'_>) -> Result<Stats, Error> {
-        let (reward, done) = self.pi_f.reward().evaluate(&step.next_obs.achieved_goal, &self.cur.g_k);
-        self.pi_f.record(&Transition {
-            state: &step.obs.state,
-            action: step.action,
-            reward,
-            extra_reward: 0.0,
-            next_state: &step.next_obs.state,
-            goal: &self.cur.g_k,
-            next_achieved: &step.next_obs.achieved_goal,
-            done: done > 0.0,
-        });
+        let (stats, reached) = self.pi_f.learn_goal_step(step, &self.cur.g_k)?;
         self.cur.t += 1;
-        let stats = self.pi_f.train_step()?;
-        let reason = if done > 0.0 {
+        let reason = if reached {
             "success"
         } else if self.cur.t >= self.cfg.t_forward {
             "t_forward"

@@ -55,21 +55,10 @@ impl Rsa {
     /// Lines 21-24: the forward transition into `B_f`, the update of `pi_f`; ends the phase on
     /// success or at `T_forward`.
     pub(super) fn forward_step(&mut self, step: &StepRecord<'_>) -> Result<Stats, Error> {
-        let (reward, done) = self.pi_f.reward().evaluate(&step.next_obs.achieved_goal, &self.cur.g_k);
-        self.pi_f.record(&Transition {
-            state: &step.obs.state,
-            action: step.action,
-            reward,
-            extra_reward: 0.0,
-            next_state: &step.next_obs.state,
-            goal: &self.cur.g_k,
-            next_achieved: &step.next_obs.achieved_goal,
-            done: done > 0.0,
-        });
+        let (stats, reached) = self.pi_f.learn_goal_step(step, &self.cur.g_k)?;
         self.cur.rollout.extend_from_slice(&step.obs.state);
         self.cur.t += 1;
-        let stats = self.pi_f.train_step()?;
-        let ended = if done > 0.0 {
+        let ended = if reached {
             Some((Outcome::Reached, "success"))
         } else if self.cur.t >= self.cfg.t_forward {
             Some((Outcome::Failed { final_achieved: step.next_obs.achieved_goal.clone() }, "t_forward"))
