@@ -1,8 +1,8 @@
 //! `rsa bench`: env, linear-model and learner throughput, as text or JSON.
 
 use clap::{Args, Subcommand};
-use rsa::envs::{BenchOptions, POINT_IMAZE, POINT_IMAZE_TRAP, PointMazeConfig, bench_env};
-use rsa::plugins::{PluginKind, PluginSection, Registry};
+use rsa::envs::{BenchOptions, bench_env};
+use rsa::plugins::Registry;
 
 use super::CliError;
 
@@ -147,18 +147,7 @@ fn print<T: serde::Serialize + std::fmt::Debug>(report: &T, json: bool) -> Resul
 pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
     match cmd {
         BenchCommand::Env(a) => {
-            if a.task != POINT_IMAZE && a.task != POINT_IMAZE_TRAP {
-                return Err(rsa::plugins::PluginError::invalid(
-                    "--task",
-                    format!("\"{}\"", a.task),
-                    format!("{POINT_IMAZE}, {POINT_IMAZE_TRAP}"),
-                )
-                .into());
-            }
-            let resolved = registry.resolve(PluginKind::Task, "task", &PluginSection::named(&a.task))?;
-            let cfg: PointMazeConfig = resolved
-                .try_into()
-                .map_err(|e: toml::de::Error| rsa::plugins::PluginError::Parse(e.message().to_string()))?;
+            let cfg = super::render::maze_config(registry, &a.task, &[])?;
             let opts = BenchOptions { steps: a.steps, frame_skip: a.frame_skip, repeats: a.repeats, seed: 0 };
             let r =
                 bench_env(&a.task, &cfg, &opts).map_err(|e| rsa::plugins::PluginError::build(&a.task, e))?;

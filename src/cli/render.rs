@@ -26,14 +26,9 @@ pub struct RenderArgs {
     pub points: Vec<String>,
 }
 
-/// The maze layout of a maze task with its resolved parameters.
-pub fn maze_layout(registry: &Registry, task: &str, set: &[String]) -> Result<MazeLayout, CliError> {
-    let mut params = toml::Table::new();
-    for s in set {
-        apply_override(&mut params, s)?;
-    }
-    let section = PluginSection { kind: task.to_string(), params };
-    let resolved = registry.resolve(rsa::plugins::PluginKind::Task, "task", &section)?;
+/// The resolved parameters (defaults merged, `set` overrides applied) of a maze task; other
+/// tasks are rejected with the list of maze tasks.
+pub fn maze_config(registry: &Registry, task: &str, set: &[String]) -> Result<PointMazeConfig, CliError> {
     if task != POINT_IMAZE && task != POINT_IMAZE_TRAP {
         return Err(CliError::Plugin(rsa::plugins::PluginError::invalid(
             "--task",
@@ -41,9 +36,20 @@ pub fn maze_layout(registry: &Registry, task: &str, set: &[String]) -> Result<Ma
             format!("a maze task: {POINT_IMAZE}, {POINT_IMAZE_TRAP}"),
         )));
     }
-    let cfg: PointMazeConfig = resolved
+    let mut params = toml::Table::new();
+    for s in set {
+        apply_override(&mut params, s)?;
+    }
+    let section = PluginSection { kind: task.to_string(), params };
+    let resolved = registry.resolve(rsa::plugins::PluginKind::Task, "task", &section)?;
+    Ok(resolved
         .try_into()
-        .map_err(|e: toml::de::Error| rsa::plugins::PluginError::Parse(format!("[task]: {}", e.message())))?;
+        .map_err(|e: toml::de::Error| rsa::plugins::PluginError::Parse(format!("[task]: {}", e.message())))?)
+}
+
+/// The maze layout of a maze task with its resolved parameters.
+pub fn maze_layout(registry: &Registry, task: &str, set: &[String]) -> Result<MazeLayout, CliError> {
+    let cfg = maze_config(registry, task, set)?;
     let f = PointMazeFactory::new(task, cfg).map_err(|e| rsa::plugins::PluginError::build(task, e))?;
     Ok(f.layout().clone())
 }

@@ -259,7 +259,7 @@ impl Agent for Rsa {
             // Alg. 1 lines 21-24.
             _ => self.forward_step(&step)?,
         };
-        stats.extend(&self.train_models(&step)?);
+        stats.extend(&self.train_models()?);
         let fb = Feedback {
             phase_ended: std::mem::take(&mut self.cur.phase_ended),
             request_reset: None,

@@ -64,7 +64,13 @@ impl Rsa {
     /// Every transition (forward and reset) is data for `psi^{pi_r}`: TD with next actions from
     /// `pi_r` is off-policy in the first action, so the fixed point is the same; using forward
     /// transitions lets `psi` see the traps the forward policy falls into.
+    /// The explorer's visited states are buffered here too. Without SF (ablation) nothing is kept
+    /// for `psi`, which is never trained.
     pub(super) fn record_for_psi(&mut self, step: &StepRecord<'_>) {
+        self.scratch.visited.extend_from_slice(&step.next_obs.state);
+        if !self.cfg.use_sf {
+            return;
+        }
         let phi = l2(&step.next_obs.achieved_goal, &step.obs.achieved_goal);
         self.sf_data.push(&Transition {
             state: &step.obs.state,
@@ -76,11 +82,10 @@ impl Rsa {
             next_achieved: &step.next_obs.achieved_goal,
             done: false,
         });
-        self.scratch.visited.extend_from_slice(&step.next_obs.state);
     }
 
     /// The periodic trainings of this env step.
-    pub(super) fn train_models(&mut self, _step: &StepRecord<'_>) -> Result<Stats, Error> {
+    pub(super) fn train_models(&mut self) -> Result<Stats, Error> {
         let mut stats = Stats::new();
         let t = self.cur.env_steps;
         if self.scratch.visited.len() >= EXPLORER_BATCH * self.task.spec.state_dim {
