@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::backend::T3;
+use super::simd::simd;
 
 /// A pointwise nonlinearity between hidden layers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -72,13 +73,15 @@ impl Activation {
     #[track_caller]
     pub(crate) fn bias_forward_host(self, z: &mut [f32], b: &[f32]) {
         assert_eq!(z.len() % b.len().max(1), 0, "activation: rows must be as wide as the bias");
-        for row in z.chunks_exact_mut(b.len()) {
-            match self {
-                Activation::Relu => row.iter_mut().zip(b).for_each(|(z, b)| *z = (*z + b).max(0.0)),
-                Activation::Tanh => row.iter_mut().zip(b).for_each(|(z, b)| *z = (*z + b).tanh()),
-                Activation::Identity => row.iter_mut().zip(b).for_each(|(z, b)| *z += b),
+        simd(|| {
+            for row in z.chunks_exact_mut(b.len()) {
+                match self {
+                    Activation::Relu => row.iter_mut().zip(b).for_each(|(z, b)| *z = (*z + b).max(0.0)),
+                    Activation::Tanh => row.iter_mut().zip(b).for_each(|(z, b)| *z = (*z + b).tanh()),
+                    Activation::Identity => row.iter_mut().zip(b).for_each(|(z, b)| *z += b),
+                }
             }
-        }
+        })
     }
 
     /// [`Activation::backward_host`] that also writes the bias gradient `gb = sum_rows dz` (after
@@ -91,22 +94,24 @@ impl Activation {
         assert_eq!(y.len(), dz.len(), "activation: output and gradient lengths differ");
         let w = gb.len().max(1);
         gb.fill(0.0);
-        for (yr, dr) in y.chunks_exact(w).zip(dz.chunks_exact_mut(w)) {
-            match self {
-                Activation::Relu => {
-                    for ((d, &y), g) in dr.iter_mut().zip(yr).zip(gb.iter_mut()) {
-                        *d = if y > 0.0 { *d } else { 0.0 };
-                        *g += *d;
+        simd(|| {
+            for (yr, dr) in y.chunks_exact(w).zip(dz.chunks_exact_mut(w)) {
+                match self {
+                    Activation::Relu => {
+                        for ((d, &y), g) in dr.iter_mut().zip(yr).zip(gb.iter_mut()) {
+                            *d = if y > 0.0 { *d } else { 0.0 };
+                            *g += *d;
+                        }
                     }
-                }
-                Activation::Tanh => {
-                    for ((d, &y), g) in dr.iter_mut().zip(yr).zip(gb.iter_mut()) {
-                        *d *= 1.0 - y * y;
-                        *g += *d;
+                    Activation::Tanh => {
+                        for ((d, &y), g) in dr.iter_mut().zip(yr).zip(gb.iter_mut()) {
+                            *d *= 1.0 - y * y;
+                            *g += *d;
+                        }
                     }
+                    Activation::Identity => gb.iter_mut().zip(dr.iter()).for_each(|(g, d)| *g += d),
                 }
-                Activation::Identity => gb.iter_mut().zip(dr.iter()).for_each(|(g, d)| *g += d),
             }
-        }
+        })
     }
 }

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::backend::{self, T3};
+use super::simd::simd;
 use rsa_core::ModelError;
 
 /// Adam's moments for one parameter list, kept in host memory: one fused pass per parameter
@@ -59,7 +60,9 @@ impl Adam {
         (self.lr * bc2.sqrt() / bc1, self.eps * bc2.sqrt())
     }
 
-    /// The fused pass over one parameter: moments, then parameter.
+    /// The fused pass over one parameter: moments, then parameter (vectorised for the CPU found
+    /// at run time, see [`simd`](super::simd::simd)).
+    #[inline(always)]
     fn apply(
         b: (f32, f32),
         (step, eps_hat): (f32, f32),
@@ -102,15 +105,18 @@ impl Adam {
             "adam: parameter {i}: gradient or moment shape differs"
         );
         match target {
-            None => Self::apply((b1, b2), (step, eps_hat), p, g, m, v),
+            None => simd(|| Self::apply((b1, b2), (step, eps_hat), p, g, m, v)),
             Some((t, tau)) => {
                 assert_eq!(t.len(), p.len(), "adam: parameter {i}: target shape differs");
-                for ((((p, &g), m), v), t) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()).zip(t) {
-                    *m = b1 * *m + (1.0 - b1) * g;
-                    *v = b2 * *v + (1.0 - b2) * g * g;
-                    *p -= step * *m / (v.sqrt() + eps_hat);
-                    *t = *t * (1.0 - tau) + *p * tau;
-                }
+                simd(|| {
+                    let all = p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()).zip(t);
+                    for ((((p, &g), m), v), t) in all {
+                        *m = b1 * *m + (1.0 - b1) * g;
+                        *v = b2 * *v + (1.0 - b2) * g * g;
+                        *p -= step * *m / (v.sqrt() + eps_hat);
+                        *t = *t * (1.0 - tau) + *p * tau;
+                    }
+                })
             }
         }
     }

@@ -17,6 +17,7 @@ mod rnd;
 mod sac;
 mod sf;
 mod sie;
+mod simd;
 
 pub use rnd::{Rnd, RndConfig};
 pub use sac::{Sac, SacConfig, Temperature};
