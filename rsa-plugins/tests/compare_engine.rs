@@ -92,7 +92,15 @@ fn compare_config_errors_name_the_field() {
     assert!(err(TOY, &["compare.seeds=[1, 1]"]).contains("distinct seeds"));
     assert!(err(TOY, &["compare.algorithms=[\"lnt\", \"lnt\"]"]).contains("distinct names"));
     assert!(err(TOY, &["algorithm.kind=rsa"]).contains("[compare.params.<name>]"));
-    assert!(err(TOY, &["compare.params.rsa.lambda1=0.1"]).contains("compare.params.rsa"));
+    // Parameters of a registered algorithm that is not compared are kept and still validated;
+    // an unregistered name is an error with a suggestion.
+    let e = err(TOY, &["compare.params.rsb.lambda1=0.1"]);
+    assert!(e.contains("compare.params.rsb") && e.contains("did you mean \"rsa\""), "{e}");
+    let e = err(TOY, &["compare.params.rsa.t_forward=0"]);
+    assert!(e.contains("algorithm.t_forward"), "{e}");
+    let narrowed = CompareConfig::parse(TOY, &["compare.algorithms=[\"lnt\"]".into()]).unwrap();
+    let plan = narrowed.plan(&Registry::with_builtins(), &tmp("narrowed")).unwrap();
+    assert!(plan.runs.iter().all(|r| r.algorithm == "lnt"), "r3l's params are kept, not run");
     assert!(err(TOY, &["compare.bogus=1"]).contains("bogus"));
     let e = err(TOY, &["compare.params.lnt.max_reset_attempts=0"]);
     assert!(e.contains("algorithm.max_reset_attempts"), "{e}");

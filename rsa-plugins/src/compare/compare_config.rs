@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{ExperimentConfig, PluginError, Registry, apply_override};
+use crate::{ExperimentConfig, PluginError, PluginKind, Registry, apply_override, closest};
 
 /// The `[compare]` table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -119,13 +119,6 @@ impl CompareConfig {
                 return Err(PluginError::invalid("compare.seeds", s, "distinct seeds"));
             }
         }
-        if let Some(name) = c.params.keys().find(|k| !c.algorithms.contains(k)) {
-            return Err(PluginError::invalid(
-                format!("compare.params.{name}"),
-                name,
-                format!("one of the compared algorithms ({})", c.algorithms.join(", ")),
-            ));
-        }
         Ok(())
     }
 
@@ -148,6 +141,22 @@ impl CompareConfig {
     /// Resolves every run (an error in any run's config stops everything before it starts).
     /// Run directories are `out/<algorithm>/seed_<seed>`.
     pub fn plan(&self, registry: &Registry, out: &Path) -> Result<ComparePlan, PluginError> {
+        // Parameters of an algorithm left out of `algorithms` (say, narrowed with `--set`) are
+        // kept and still checked, so that a typo in them never waits for the day they are used.
+        for name in self.compare.params.keys().filter(|k| !self.compare.algorithms.contains(k)) {
+            let known = registry.names(PluginKind::Algorithm);
+            if !known.contains(name) {
+                return Err(PluginError::UnknownPlugin {
+                    field: format!("compare.params.{name}"),
+                    kind: PluginKind::Algorithm.name(),
+                    name: name.clone(),
+                    suggestion: closest(name, &known),
+                    known,
+                });
+            }
+            let seed = self.compare.seeds.first().copied().unwrap_or_default();
+            self.experiment(name, seed, registry)?;
+        }
         let mut runs = vec![];
         for a in &self.compare.algorithms {
             for &seed in &self.compare.seeds {
