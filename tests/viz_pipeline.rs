@@ -6,8 +6,8 @@ use std::sync::OnceLock;
 
 use rsa::plugins::{Experiment, ExperimentConfig, Registry};
 use rsa::viz::{
-    CURVES_SIZE, MapKind, VizError, VizOptions, evenly_spaced, load_run_config, maze_of, plot_runs,
-    viz_figure_size, viz_run,
+    MapKind, VizError, VizOptions, evenly_spaced, load_run_config, maze_of, plot_runs, viz_figure_size,
+    viz_run,
 };
 
 const TINY_RSA: &str = r#"
@@ -140,7 +140,7 @@ fn viz_refuses_a_run_without_checkpoints_or_without_a_maze() {
 fn plot_draws_the_curves_of_runs() {
     let out = tempdir("plot").with_extension("png");
     plot_runs(&[run(), run()], &out).expect("plot");
-    assert_eq!(png_size(&out), CURVES_SIZE);
+    assert_eq!(png_size(&out), rsa::plot::FIGURE_SIZE);
     assert!(matches!(plot_runs(&[], &out), Err(VizError::Unsupported(_))));
     assert!(matches!(plot_runs(&[Path::new("/nonexistent/run")], &out), Err(VizError::Core(_))));
 }

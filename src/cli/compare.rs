@@ -95,7 +95,7 @@ fn write_aggregate(out: &Path, algorithms: &[String], title: &str) -> Result<(),
     let summary = aggregate_dir(out, algorithms)?;
     summary.write(out)?;
     let png = out.join("summary.png");
-    match crate::plot::compare_figure(&summary, title, &png) {
+    match rsa::plot::compare_figure(&summary, title, &png) {
         Ok(()) => eprintln!("wrote {}", png.display()),
         Err(e) => eprintln!("warning: no figure: {e}"),
     }

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use plotters::prelude::*;
-use rsa::plugins::compare::{CompareSummary, SummaryRow};
+use rsa_plugins::compare::{CompareSummary, SummaryRow};
 
 use super::font::ensure_font;
 
@@ -38,14 +38,17 @@ const COLOURS: [RGBColor; 8] = [
     RGBColor(127, 127, 127),
 ];
 
-/// Writes the figure of `summary` to `path` (PNG, 1200 x 900) under `title`.
+/// Size of every [`compare_figure`] PNG in pixels.
+pub const FIGURE_SIZE: (u32, u32) = (1200, 900);
+
+/// Writes the figure of `summary` to `path` (PNG, [`FIGURE_SIZE`]) under `title`.
 pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Result<(), PlotError> {
     ensure_font().map_err(PlotError::NoFont)?;
     let err = |e: &dyn std::fmt::Display| PlotError::Draw {
         path: path.display().to_string(),
         detail: e.to_string(),
     };
-    let root = BitMapBackend::new(path, (1200, 900)).into_drawing_area();
+    let root = BitMapBackend::new(path, FIGURE_SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root.titled(title, ("sans-serif", 26)).map_err(|e| err(&e))?;
     let (top, bottom) = root.split_vertically(440);
@@ -58,6 +61,7 @@ pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Res
     for (area, label, y_max, value) in panels {
         let mut chart = ChartBuilder::on(area)
             .margin(12)
+            .margin_right(40)
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..x_max, 0.0..y_max)
@@ -66,6 +70,7 @@ pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Res
             .configure_mesh()
             .x_desc("env steps")
             .y_desc(label)
+            .x_label_formatter(&|x| format!("{x:.0}"))
             .label_style(("sans-serif", 15))
             .draw()
             .map_err(|e| err(&e))?;

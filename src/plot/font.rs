@@ -29,7 +29,7 @@ pub fn ensure_font() -> Result<String, String> {
                 }
             }
             Err(format!(
-                "no usable TTF font (tried RSA_FONT and {}); set RSA_FONT=/path/to/font.ttf",
+                "no usable TTF font (tried RSA_FONT and {}); install fonts-dejavu-core or set RSA_FONT=/path/to/font.ttf",
                 CANDIDATES.join(", ")
             ))
         })

@@ -3,7 +3,6 @@
 
 mod checkpoint_maps;
 mod error;
-mod font;
 mod run_curves;
 mod state_grid;
 mod viz_figure;
@@ -13,8 +12,7 @@ pub use checkpoint_maps::{
     CheckpointMaps, Lambda3Source, Map, MapKind, Thresholds, VizPoints, probe_maps, quantile,
 };
 pub use error::VizError;
-pub use font::ensure_font;
-pub use run_curves::{CURVES_SIZE, plot_runs};
+pub use run_curves::plot_runs;
 pub use state_grid::{DEFAULT_RESOLUTION, StateGrid};
 pub use viz_figure::{PANEL_PIXELS_PER_METRE, draw_viz_figure, viz_figure_size};
 pub use viz_run::{VizOptions, VizOutput, evenly_spaced, load_run_config, maze_of, viz_run};

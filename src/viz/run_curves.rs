@@ -1,19 +1,41 @@
 //! `rsa plot RUN_DIR...` (paper Fig. 4 layout): success rate (top) and cumulative manual resets
-//! (bottom) against env steps, one line per run labelled by its directory name.
+//! (bottom) against env steps, one line per run labelled by its directory name; drawn by the same
+//! figure as `rsa compare` ([`crate::plot::compare_figure`]), each run a series of its own.
 
 use std::path::Path;
 
-use plotters::prelude::*;
 use rsa_core::trainer::{MetricsRow, RunDir};
+use rsa_plugins::compare::{CompareSummary, SummaryRow};
 
-use super::{VizError, ensure_font};
+use super::VizError;
+use crate::plot::{PlotError, compare_figure};
+use crate::render::RenderError;
 
-/// Size of the [`plot_runs`] picture in pixels.
-pub const CURVES_SIZE: (u32, u32) = (900, 760);
+/// The runs' labels: directory names, or whole paths when two names coincide (`seed_0` of two
+/// algorithms), so that no two runs merge into one line.
+fn labels(dirs: &[&Path]) -> Vec<String> {
+    let name = |d: &Path| {
+        d.file_name().map_or_else(|| d.display().to_string(), |n| n.to_string_lossy().into_owned())
+    };
+    let names: Vec<String> = dirs.iter().map(|d| name(d)).collect();
+    let distinct = names.iter().enumerate().all(|(i, n)| !names[..i].contains(n));
+    if distinct { names } else { dirs.iter().map(|d| d.display().to_string()).collect() }
+}
 
-/// A run's label: its directory name.
-fn label(dir: &Path) -> String {
-    dir.file_name().map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into_owned())
+/// One series point per evaluation row (a single run: std 0).
+fn row(label: &str, m: &MetricsRow) -> SummaryRow {
+    SummaryRow {
+        algorithm: label.to_string(),
+        env_step: m.env_step,
+        runs: 1,
+        success_mean: m.success_rate,
+        success_std: 0.0,
+        resets_mean: m.manual_resets as f64,
+        resets_std: 0.0,
+        distance_mean: m.final_distance,
+        distance_std: 0.0,
+        aborts_mean: m.aborts as f64,
+    }
 }
 
 /// Reads every run's `metrics.csv` and draws both panels into `out` (PNG).
@@ -21,67 +43,15 @@ pub fn plot_runs(run_dirs: &[&Path], out: &Path) -> Result<(), VizError> {
     if run_dirs.is_empty() {
         return Err(VizError::Unsupported("rsa plot: give at least one run directory".into()));
     }
-    let runs: Vec<(String, Vec<MetricsRow>)> =
-        run_dirs.iter().map(|d| Ok((label(d), RunDir::read_metrics(d)?))).collect::<Result<_, VizError>>()?;
-    ensure_font()?;
-    let max_step = runs.iter().flat_map(|(_, r)| r.iter().map(|m| m.env_step)).max().unwrap_or(1).max(1);
-    let max_resets = runs.iter().flat_map(|(_, r)| r.iter().map(|m| m.manual_resets)).max().unwrap_or(0);
-    let name = out.display().to_string();
-    let err = |e: &dyn std::fmt::Debug| crate::render::RenderError::Draw {
-        path: name.clone(),
-        detail: format!("{e:?}"),
-    };
-    let root = BitMapBackend::new(out, CURVES_SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (top, bottom) = root.split_vertically(CURVES_SIZE.1 / 2);
-    let color = |i: usize| Palette99::pick(i).to_rgba();
-
-    let mut chart = ChartBuilder::on(&top)
-        .caption("Success rate", ("sans-serif", 20))
-        .margin(12)
-        .margin_right(36)
-        .x_label_area_size(36)
-        .y_label_area_size(56)
-        .build_cartesian_2d(0u64..max_step, 0f64..1.0)
-        .map_err(|e| err(&e))?;
-    chart.configure_mesh().x_desc("env steps").y_desc("success rate").draw().map_err(|e| err(&e))?;
-    for (i, (l, rows)) in runs.iter().enumerate() {
-        let c = color(i);
-        chart
-            .draw_series(LineSeries::new(
-                rows.iter().map(|m| (m.env_step, m.success_rate)),
-                c.stroke_width(2),
-            ))
-            .map_err(|e| err(&e))?
-            .label(l.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    let algorithms = labels(run_dirs);
+    let mut rows = vec![];
+    for (dir, label) in run_dirs.iter().zip(&algorithms) {
+        rows.extend(RunDir::read_metrics(dir)?.iter().map(|m| row(label, m)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(|e| err(&e))?;
-
-    let mut chart = ChartBuilder::on(&bottom)
-        .caption("Cumulative manual resets", ("sans-serif", 20))
-        .margin(12)
-        .margin_right(36)
-        .x_label_area_size(36)
-        .y_label_area_size(56)
-        .build_cartesian_2d(0u64..max_step, 0u64..max_resets.max(1))
-        .map_err(|e| err(&e))?;
-    chart.configure_mesh().x_desc("env steps").y_desc("manual resets").draw().map_err(|e| err(&e))?;
-    for (i, (_, rows)) in runs.iter().enumerate() {
-        let c = color(i);
-        chart
-            .draw_series(LineSeries::new(
-                rows.iter().map(|m| (m.env_step, m.manual_resets)),
-                c.stroke_width(2),
-            ))
-            .map_err(|e| err(&e))?;
-    }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+    let title = if run_dirs.len() == 1 { algorithms[0].clone() } else { format!("{} runs", run_dirs.len()) };
+    let summary = CompareSummary { algorithms, rows, finals: vec![] };
+    compare_figure(&summary, &title, out).map_err(|e| match e {
+        PlotError::NoFont(m) => VizError::Font(m),
+        PlotError::Draw { path, detail } => VizError::Render(RenderError::Draw { path, detail }),
+    })
 }

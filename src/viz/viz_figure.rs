@@ -6,7 +6,8 @@ use std::path::Path;
 use plotters::prelude::*;
 use rsa_envs_bullet::MazeLayout;
 
-use super::{CheckpointMaps, Lambda3Source, MapKind, StateGrid, VizError, ensure_font};
+use super::{CheckpointMaps, Lambda3Source, MapKind, StateGrid, VizError};
+use crate::plot::ensure_font;
 use crate::render::{Layer, MazeCanvas, Rgb, draw_layer, draw_maze};
 
 /// Pixels per metre of each panel (a 7 x 5 m maze is 420 x 300).
@@ -80,7 +81,7 @@ pub fn draw_viz_figure(
     columns: &[CheckpointMaps],
     path: &Path,
 ) -> Result<(), VizError> {
-    ensure_font()?;
+    ensure_font().map_err(VizError::Font)?;
     let rows = columns.first().map_or(0, |c| c.maps.len());
     if columns.is_empty() || rows == 0 {
         return Err(VizError::Unsupported("nothing to draw: no checkpoint maps".into()));
