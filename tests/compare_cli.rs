@@ -5,7 +5,8 @@ use std::process::Command;
 
 const CONFIG: &str = r#"
 [compare]
-algorithms = ["lnt-mg", "r3l-mg"]
+# Not alphabetical: re-aggregation must keep this order (from the saved compare.toml).
+algorithms = ["r3l-mg", "lnt-mg"]
 seeds = [3, 4]
 [compare.params.lnt-mg]
 t_forward = 20
@@ -68,7 +69,8 @@ fn compare_writes_runs_and_aggregates() {
         // Without any TTF font on the machine the figure is skipped with a warning.
         Err(_) => assert!(stderr.contains("no figure"), "{stderr}"),
     }
-    // Re-aggregation alone reproduces the same table.
+    // Re-aggregation alone reproduces the same table, rows in the file's order.
+    assert!(md.find("| r3l-mg") < md.find("| lnt-mg"), "{md}");
     let o2 =
         Command::new(env!("CARGO_BIN_EXE_rsa")).args(["compare", "--aggregate"]).arg(&out).output().unwrap();
     assert!(o2.status.success());

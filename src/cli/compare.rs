@@ -36,8 +36,18 @@ pub struct CompareArgs {
 /// Runs `rsa compare`.
 pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> {
     if let Some(dir) = &args.aggregate {
-        let title = args.title.clone().unwrap_or_else(|| dir.display().to_string());
-        return write_aggregate(dir, &[], &title);
+        // The compare file the runs came from (written by every `rsa compare`) gives the
+        // algorithms' order and the task for the title; without one, the directories found.
+        let saved = dir.join("compare.toml");
+        let cfg = match std::fs::read_to_string(&saved) {
+            Ok(text) => Some(CompareConfig::parse(&text, &[])?),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(CliError::io(&saved, e)),
+        };
+        let algorithms = cfg.as_ref().map(|c| c.compare.algorithms.clone()).unwrap_or_default();
+        let task = cfg.as_ref().and_then(task_of);
+        let title = args.title.clone().or(task).unwrap_or_else(|| dir.display().to_string());
+        return write_aggregate(dir, &algorithms, &title);
     }
     let Some(path) = &args.config else { return Ok(()) };
     let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
@@ -46,8 +56,7 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
         set.push(format!("compare.jobs={j}"));
     }
     let cfg = CompareConfig::parse(&text, &set)?;
-    let task = cfg.base.get("task").and_then(|t| t.get("kind")).and_then(|k| k.as_str()).unwrap_or("task");
-    let task = task.to_string();
+    let task = task_of(&cfg).unwrap_or_else(|| "task".into());
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("compare_{task}")));
     let plan = cfg.plan(registry, &out)?;
     std::fs::create_dir_all(&out).map_err(|e| CliError::io(&out, e))?;
@@ -89,6 +98,11 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
             failed.join("\n  ")
         )))
     }
+}
+
+/// The `[task] kind` of a compare file's base experiment.
+fn task_of(cfg: &CompareConfig) -> Option<String> {
+    cfg.base.get("task").and_then(|t| t.get("kind")).and_then(|k| k.as_str()).map(str::to_string)
 }
 
 fn write_aggregate(out: &Path, algorithms: &[String], title: &str) -> Result<(), CliError> {
