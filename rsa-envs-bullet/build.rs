@@ -6,11 +6,16 @@
 use std::path::PathBuf;
 
 const SHIM_HEADER: &str = "csrc/rsa_bullet.h";
-const SHIM_SOURCE: &str = "csrc/rsa_bullet.cpp";
+/// The multibody layer's C header (includes `SHIM_HEADER`); bindgen reads both.
+const MULTIBODY_HEADER: &str = "csrc/rsa_multibody.h";
+/// The C++ definition of `rsa_world` shared by the shim's sources (not read by bindgen).
+const WORLD_HEADER: &str = "csrc/rsa_world.hpp";
+const SHIM_SOURCES: [&str; 2] = ["csrc/rsa_bullet.cpp", "csrc/rsa_multibody.cpp"];
 
 fn main() {
-    println!("cargo:rerun-if-changed={SHIM_HEADER}");
-    println!("cargo:rerun-if-changed={SHIM_SOURCE}");
+    for file in [SHIM_HEADER, MULTIBODY_HEADER, WORLD_HEADER].into_iter().chain(SHIM_SOURCES) {
+        println!("cargo:rerun-if-changed={file}");
+    }
     println!("cargo:rerun-if-changed=build.rs");
     let bullet = probe_bullet();
     compile_shim(&bullet);
@@ -38,12 +43,14 @@ fn defines(bullet: &pkg_config::Library) -> Vec<(String, Option<String>)> {
     d
 }
 
-/// Compiles `csrc/rsa_bullet.cpp` into a static library with the Bullet include paths and defines.
+/// Compiles the shim's C++ sources into a static library with the Bullet include paths and defines.
 fn compile_shim(bullet: &pkg_config::Library) {
     let mut build = cc::Build::new();
-    build.cpp(true).std("c++17").file(SHIM_SOURCE).include("csrc").opt_level(3).warnings(true);
-    for p in &bullet.include_paths {
-        build.include(p);
+    build.cpp(true).std("c++17").files(SHIM_SOURCES).include("csrc").opt_level(3).warnings(true);
+    // Bullet's headers as system headers: their unused-parameter warnings are not ours. The
+    // compiler's own system directory stays where it is (re-adding it breaks `#include_next`).
+    for p in bullet.include_paths.iter().filter(|p| p.as_path() != std::path::Path::new("/usr/include")) {
+        build.flag("-isystem").flag(p.display().to_string());
     }
     for (k, v) in defines(bullet) {
         build.define(&k, v.as_deref());
@@ -65,6 +72,7 @@ fn emit_link(bullet: &pkg_config::Library) {
 fn generate_bindings(bullet: &pkg_config::Library) {
     let mut builder = bindgen::Builder::default()
         .header(SHIM_HEADER)
+        .header(MULTIBODY_HEADER)
         .allowlist_function("rsa_.*")
         .allowlist_type("rsa_.*")
         .allowlist_var("RSA_.*")
@@ -81,7 +89,7 @@ fn generate_bindings(bullet: &pkg_config::Library) {
     let bindings = match builder.generate() {
         Ok(b) => b,
         Err(e) => panic!(
-            "rsa-envs-bullet: bindgen failed on {SHIM_HEADER}: {e}\n\
+            "rsa-envs-bullet: bindgen failed on {SHIM_HEADER} / {MULTIBODY_HEADER}: {e}\n\
              bindgen needs libclang: `apt-get install libclang-dev` (or set LIBCLANG_PATH)."
         ),
     };

@@ -1,113 +1,17 @@
 // rsa_bullet.cpp: the C++ side of the rsa Bullet shim. Every entry point catches all exceptions.
 #include "rsa_bullet.h"
-
-#include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
-#include <btBulletDynamicsCommon.h>
-
+#include "rsa_world.hpp"
 
 #include <chrono>
-#include <cmath>
-#include <memory>
-#include <new>
-#include <vector>
 
-namespace {
-
-// Bullet's default pools hold 4096 manifolds and 4096 collision algorithms (about 4 MB to
-// allocate and zero per world); a maze scene needs a handful, and a pool overflow falls back to
-// the heap, so small pools make building a world (every reset) about 1 ms cheaper.
-btDefaultCollisionConstructionInfo small_pools() {
-    btDefaultCollisionConstructionInfo info;
-    info.m_defaultMaxPersistentManifoldPoolSize = 64;
-    info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
-    return info;
-}
-
-bool finite3(const btVector3 &v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
-
-bool finite_n(const rsa_real *p, int n) {
-    for (int i = 0; i < n; ++i) {
-        if (!std::isfinite(p[i])) return false;
-    }
-    return true;
-}
-
-// A dispatcher that gives every new contact manifold a fixed breaking threshold. Bullet's default
-// is relative to the shape (0.02 x the sphere's angular motion disc, about 2 mm here), so a
-// sphere moving 3 cm per physics step finds a wall only after it has sunk into it; a threshold
-// above the largest motion per step turns every approach into a speculative contact, which the
-// solver stops exactly at the surface.
-struct ThresholdDispatcher : public btCollisionDispatcher {
-    explicit ThresholdDispatcher(btCollisionConfiguration *config) : btCollisionDispatcher(config) {}
-
-    btPersistentManifold *getNewManifold(const btCollisionObject *b0, const btCollisionObject *b1) override {
-        btPersistentManifold *m = btCollisionDispatcher::getNewManifold(b0, b1);
-        if (m && threshold > 0) m->setContactBreakingThreshold(threshold);
-        return m;
-    }
-
-    btScalar threshold = 0;
-};
-
-}  // namespace
-
-struct rsa_world {
-    btDefaultCollisionConfiguration config;
-    // Bullet's default configuration sends sphere-box pairs through GJK; the analytic
-    // sphere-box algorithm gives the same single contact several times faster.
-    btSphereBoxCollisionAlgorithm::CreateFunc sphere_box;
-    btSphereBoxCollisionAlgorithm::CreateFunc box_sphere;
-    ThresholdDispatcher dispatcher;
-    btDbvtBroadphase broadphase;
-    btSequentialImpulseConstraintSolver solver;
-    btDiscreteDynamicsWorld world;
-    std::vector<std::unique_ptr<btCollisionShape>> shapes;
-    std::vector<std::unique_ptr<btRigidBody>> bodies;
-
-    rsa_world() : config(small_pools()), dispatcher(&config), world(&dispatcher, &broadphase, &solver, &config) {
-        // Static boxes never move: skip their AABB update every step.
-        world.setForceUpdateAllAabbs(false);
-        box_sphere.m_swapped = true;
-        dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &sphere_box);
-        dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE, &box_sphere);
-    }
-
-    ~rsa_world() {
-        // Bodies must leave the world before the world (and the bodies) are destroyed.
-        for (auto it = bodies.rbegin(); it != bodies.rend(); ++it) world.removeRigidBody(it->get());
-    }
-
-    btRigidBody *body(int32_t id) const {
-        if (id < 0 || static_cast<size_t>(id) >= bodies.size()) return nullptr;
-        return bodies[static_cast<size_t>(id)].get();
-    }
-
-    int32_t add(std::unique_ptr<btCollisionShape> shape, std::unique_ptr<btRigidBody> body) {
-        btRigidBody *raw = body.get();
-        shapes.push_back(std::move(shape));
-        bodies.push_back(std::move(body));
-        world.addRigidBody(raw);
-        return static_cast<int32_t>(bodies.size() - 1);
-    }
-};
-
-// Runs `f`, turning any exception into a status code.
-template <typename F>
-static int32_t guarded(F &&f) {
-    try {
-        return f();
-    } catch (const std::bad_alloc &) {
-        return RSA_ERR_ALLOC;
-    } catch (...) {
-        return RSA_ERR_EXCEPTION;
-    }
-}
+using rsa_detail::finite3;
+using rsa_detail::finite_n;
 
 extern "C" {
 
 rsa_world *rsa_world_new(rsa_real gx, rsa_real gy, rsa_real gz) {
     try {
-        auto *w = new rsa_world();
+        auto *w = new rsa_world(false);
         w->world.setGravity(btVector3(gx, gy, gz));
         return w;
     } catch (...) {

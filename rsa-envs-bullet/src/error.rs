@@ -30,6 +30,14 @@ pub enum Error {
         /// What is allowed, naming any other field it conflicts with.
         allowed: String,
     },
+    /// A multibody description is malformed. Names the item (`base.mass`, `links[3].parent`, ...).
+    #[error("multibody `{item}` = {detail}")]
+    MultiBody {
+        /// The bad item of the description.
+        item: String,
+        /// Its value and what is allowed.
+        detail: String,
+    },
     /// A call into the Bullet shim failed.
     #[error("bullet shim `{call}` failed: {status}")]
     Bullet {

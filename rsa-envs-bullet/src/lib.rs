@@ -9,7 +9,11 @@ mod error;
 mod ffi;
 
 pub use error::Error;
-pub use ffi::{BodyId, BodyState, PointParams, Real, SphereDesc, Status, World, real_to_f32};
+pub use ffi::{
+    Actuation, Axis, BodyDesc, BodyId, BodyPose, BodyState, BoxDesc, IDENTITY_ROT, Joint, Link, LinkDesc,
+    Mass, MultiBodyDesc, MultiBodyId, MultiBodyState, PointParams, Real, Shape, ShapeDesc, SphereDesc,
+    Status, World, real_to_f32,
+};
 mod maze;
 mod point_maze;
 
