@@ -18,6 +18,24 @@ impl Observation {
     }
 }
 
+/// Something notable a task reports about its own physics, such as an ant turning over. The
+/// trainer logs it to `events.jsonl` (`{"event": "env", "env_event": ...}`); it is never a reset
+/// cause and no algorithm sees it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EnvEvent {
+    /// The body turned over: the z component of its up vector fell below the task's threshold.
+    Flipped {
+        /// The up vector's z component after the step.
+        up_z: f32,
+    },
+    /// A flipped body is upright again.
+    Righted {
+        /// The up vector's z component after the step.
+        up_z: f32,
+    },
+}
+
 /// One evaluation episode: where to start and what to reach.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Episode {
@@ -65,6 +83,12 @@ pub trait Env: Send {
 
     /// The achieved goal `m(s)` of an arbitrary full state.
     fn achieved_goal_of(&self, state: &[f32], out: &mut [f32]);
+
+    /// Moves the events of the steps since the last call into `out` (appending). Tasks without
+    /// events keep this no-op; tasks with events hold a bounded number until drained.
+    fn drain_events(&mut self, out: &mut Vec<EnvEvent>) {
+        let _ = out;
+    }
 
     /// The current observation (allocates; use [`Env::observe_into`] on hot paths).
     fn observe(&self) -> Observation {

@@ -29,7 +29,7 @@ pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, asse
 pub use agent_probe::{AgentProbe, assert_probe_shapes};
 pub use checkpoint::{Checkpoint, bytes_b64, from_bytes, to_bytes};
 pub use data_request::DataRequest;
-pub use env::{Env, EnvFactory, Episode, Observation};
+pub use env::{Env, EnvEvent, EnvFactory, Episode, Observation};
 pub use error::{EnvError, Error, ModelError};
 pub use estimator::{PairBatch, ReachabilityEstimator};
 pub use explorer::Explorer;

@@ -148,11 +148,35 @@ void refresh_transforms(MultiBody &m) {
 }
 
 // Applies the stored commands and joint damping for one physics step.
+//
+// Armature (MuJoCo's reflected rotor inertia A, joint space only) is modelled as a rotor rigidly
+// driving its joint: the rotor obeys A w' = tau - damping w - tau_link, where tau_link is the
+// torque it transmitted to the link in the previous physics step (the motor's impulse / dt), and
+// a velocity motor (kd 1, at most `max_effort` N m) makes the joint follow the rotor's velocity.
+// Bullet has no joint-space armature; adding A to the link's own inertia instead made the whole
+// body's rotation rotor-dominated and the sequential-impulse solve of coupled joint limits
+// diverge (limits overshot by 17 degrees at 150 N m, measured).
 void apply_commands(MultiBody &m, btScalar dt) {
     btMultiBody *mb = m.body.get();
     for (int32_t d = 0; d < m.dof(); ++d) {
         const int link = m.dof_link[d];
-        btScalar tau = -m.damping[d] * mb->getJointVel(link);
+        const btScalar qd = mb->getJointVel(link);
+        if (m.armature[d] > 0) {
+            btScalar tau = 0;
+            if (m.actuation[d] == RSA_ACT_TORQUE) tau = btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
+            btScalar w = qd + dt * (tau - m.damping[d] * qd - m.transmitted[d]) / m.armature[d];
+            // The rotor is the joint: it stops at the joint's limits too (so motor and limit agree).
+            if (m.limited[d]) {
+                const btScalar q = mb->getJointPos(link);
+                w = btClamped(w, (m.lower[d] - q) / dt, (m.upper[d] - q) / dt);
+            }
+            btMultiBodyJointMotor *motor = m.motor[d];
+            motor->setPositionTarget(0, 0);
+            motor->setVelocityTarget(w, 1);
+            motor->setMaxAppliedImpulse(std::max(m.max_effort[d], btScalar(1)) * dt);
+            continue;
+        }
+        btScalar tau = -m.damping[d] * qd;
         if (m.actuation[d] == RSA_ACT_TORQUE) {
             tau += btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
         } else if (m.actuation[d] == RSA_ACT_POSITION) {
@@ -194,6 +218,9 @@ void substeps_of(rsa_world *world, MultiBody &m, btScalar dt, int32_t substeps) 
     for (int32_t k = 0; k < substeps; ++k) {
         apply_commands(m, dt);
         world->world.stepSimulation(dt, 0, dt);
+        for (int32_t d = 0; d < m.dof(); ++d) {
+            if (m.armature[d] > 0) m.transmitted[d] = m.motor[d]->getAppliedImpulse(0) / dt;
+        }
     }
 }
 
@@ -202,6 +229,55 @@ btMultiBodyLinkCollider *collider_of(const MultiBody &m, int32_t link) {
     if (link < 0 || link >= m.body->getNumLinks()) return nullptr;
     return m.body->getLink(link).m_collider;
 }
+
+// Bullet 3.24's btMultiBodyJointLimitConstraint creates a limit row only once the joint is past
+// the limit, and with split impulses on (the default) it corrects the position error only beyond
+// 0.04 rad, so a large torque drives a joint far through its limit (17 degrees at the ant's
+// 150 N m, measured). This subclass makes the rows speculative: a row exists whenever the joint
+// can reach the limit within about one step, allowing exactly the approach velocity that closes
+// the gap (as Bullet's speculative contacts do), and past the limit it adds an ERP position
+// correction in the same row (Featherstone bodies do not support split impulses).
+class SpeculativeJointLimit : public btMultiBodyJointLimitConstraint {
+public:
+    SpeculativeJointLimit(btMultiBody *body, int link, btScalar lower, btScalar upper)
+        : btMultiBodyJointLimitConstraint(body, link, lower, upper) {
+        m_maxAppliedImpulse = 1e4;
+    }
+
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override {
+        if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+        const btScalar q = m_bodyA->getJointPos(m_linkA);
+        const btScalar reach = 2 * btFabs(m_bodyA->getJointVel(m_linkA)) * info.m_timeStep + btScalar(0.02);
+        setPosition(0, q - m_lowerBound);
+        setPosition(1, m_upperBound - q);
+        for (int row = 0; row < getNumRows(); ++row) {
+            const btScalar gap = getPosition(row);
+            if (gap > reach) continue;
+            const btScalar direction = row ? -1 : 1;
+            btMultiBodySolverConstraint &c = rows.expandNonInitializing();
+            c.m_orgConstraint = this;
+            c.m_orgDofIndex = row;
+            c.m_multiBodyA = m_bodyA;
+            c.m_multiBodyB = m_bodyB;
+            const btVector3 zero(0, 0, 0);
+            const btScalar rel_vel = fillMultiBodyConstraint(c, data, jacobianA(row), jacobianB(row), zero, zero, zero,
+                                                             zero, 0, info, 0, m_maxAppliedImpulse);
+            c.m_contactNormal1.setZero();
+            c.m_contactNormal2.setZero();
+            const btMultibodyLink &link = m_bodyA->getLink(m_linkA);
+            const btVector3 axis = direction * quatRotate(link.m_cachedWorldTransform.getRotation(), link.m_axes[0].m_topVec);
+            c.m_relpos1CrossNormal = axis;
+            c.m_relpos2CrossNormal = -axis;
+            // Approaching is allowed up to closing the gap this step; past the limit, push back.
+            btScalar velocity_error = -rel_vel;
+            if (gap > 0) velocity_error -= gap / info.m_timeStep;
+            const btScalar position_error = gap < 0 ? -gap * info.m_erp / info.m_timeStep : 0;
+            c.m_rhs = (position_error + velocity_error) * c.m_jacDiagABInv;
+            c.m_rhsPenetration = 0;
+        }
+    }
+};
 
 bool valid_link_desc(const rsa_link_desc &l, int32_t index, int32_t n_shapes) {
     if (l.parent < -1 || l.parent >= index) return false;
@@ -231,6 +307,7 @@ rsa_world *rsa_world_new_multibody(rsa_real gx, rsa_real gy, rsa_real gz) {
     try {
         auto *w = new rsa_world(true);
         w->world.setGravity(btVector3(gx, gy, gz));
+
         return w;
     } catch (...) {
         return nullptr;
@@ -238,6 +315,18 @@ rsa_world *rsa_world_new_multibody(rsa_real gx, rsa_real gy, rsa_real gz) {
 }
 
 int32_t rsa_world_is_multibody(const rsa_world *world) { return world && world->mb_world ? 1 : 0; }
+
+int32_t rsa_world_set_solver(rsa_world *world, int32_t iterations, int32_t friction_directions) {
+    return guarded([&]() -> int32_t {
+        if (!world || iterations < 1 || iterations > 1000 || friction_directions < 1 || friction_directions > 2)
+            return RSA_ERR_BAD_ARG;
+        btContactSolverInfo &info = world->world.getSolverInfo();
+        info.m_numIterations = iterations;
+        if (friction_directions == 2) info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+        else info.m_solverMode &= ~SOLVER_USE_2_FRICTION_DIRECTIONS;
+        return RSA_OK;
+    });
+}
 
 int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc, int32_t *out_id) {
     return guarded([&]() -> int32_t {
@@ -274,9 +363,6 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
                 continue;
             }
             const btVector3 axis = quatRotate(parent_to_this, vec3(l.axis).normalized());
-            // Armature: a rotor about the joint axis, added to the link's inertia (exact when
-            // the axis is a principal axis of the link frame).
-            for (int k = 0; k < 3; ++k) inertia[k] += l.armature * axis[k] * axis[k];
             mb->setupRevolute(i, mass, inertia, l.parent, parent_to_this, axis, p2j, j2c, true);
             m->dof_link.push_back(i);
             m->actuation.push_back(l.actuation);
@@ -288,6 +374,9 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
             m->upper.push_back(l.has_limits ? l.upper : kPi);
             m->command.push_back(0);
             m->motor.push_back(nullptr);
+            m->armature.push_back(l.actuation == RSA_ACT_POSITION ? 0 : l.armature);
+            m->limited.push_back(l.has_limits != 0);
+            m->transmitted.push_back(0);
         }
         mb->finalizeMultiDof();
         mb->setBasePos(vec3(desc->base_pos));
@@ -331,13 +420,16 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
         for (int32_t i = 0; i < desc->n_links; ++i) {
             const rsa_link_desc &l = desc->links[i];
             if (l.joint != RSA_JOINT_REVOLUTE) continue;
-            if (l.has_limits) {
-                m->constraints.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(mb, i, l.lower, l.upper));
+            // A rotor-driven joint (armature > 0) keeps its limits through the rotor (its velocity
+            // target never crosses them; see apply_commands): no separate limit rows to solve.
+            const bool rotor = l.actuation != RSA_ACT_POSITION && l.armature > 0;
+            if (l.has_limits && !rotor) {
+                m->constraints.push_back(std::make_unique<SpeculativeJointLimit>(mb, i, l.lower, l.upper));
                 world->mb_world->addMultiBodyConstraint(m->constraints.back().get());
             }
         }
         for (int32_t d = 0; d < m->dof(); ++d) {
-            if (m->actuation[d] != RSA_ACT_POSITION) continue;
+            if (m->actuation[d] != RSA_ACT_POSITION && !(m->armature[d] > 0)) continue;
             auto motor = std::make_unique<btMultiBodyJointMotor>(mb, m->dof_link[d], 0, 0);
             m->motor[d] = motor.get();
             m->constraints.push_back(std::move(motor));
@@ -395,6 +487,7 @@ int32_t rsa_multibody_set_state(rsa_world *world, int32_t mb, const rsa_real *s,
         b->setBaseOmega(vec3(vel + 3));
         for (int32_t d = 0; d < dof; ++d) b->setJointVel(m->dof_link[d], vel[6 + d]);
         b->clearConstraintForces();
+        std::fill(m->transmitted.begin(), m->transmitted.end(), btScalar(0));
         refresh_transforms(*m);
         for (auto &c : m->colliders) {
             if (c->getBroadphaseHandle()) {

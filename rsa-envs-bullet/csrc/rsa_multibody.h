@@ -118,8 +118,10 @@ typedef struct rsa_link_desc {
     rsa_real kd;
     /** Viscous joint damping in N m s/rad: the torque -damping x qdot is added every physics step. */
     rsa_real damping;
-    /** Rotor inertia in kg m^2 added to the link's inertia about the joint axis (MuJoCo's
-     *  `armature`, approximated as part of the link). */
+    /** Rotor inertia in kg m^2 in joint space (MuJoCo's `armature`) for torque and passive
+     *  joints: a rotor obeying A w' = torque - damping w - (torque passed to the link), which a
+     *  velocity motor (at most max_effort N m, at least 1) makes the joint follow. 0 = none;
+     *  ignored by PD joints. */
     rsa_real armature;
 } rsa_link_desc;
 
@@ -173,6 +175,11 @@ rsa_world *rsa_world_new_multibody(rsa_real gx, rsa_real gy, rsa_real gz);
 
 /** 1 if the world was made by rsa_world_new_multibody, else 0. */
 int32_t rsa_world_is_multibody(const rsa_world *world);
+
+/** Sets the constraint solver's iterations per physics step (1..=1000; Bullet's default 10) and
+ *  the friction directions per contact point (1 = along the sliding velocity only, Bullet's
+ *  rigid-world default; 2 = two orthogonal directions, the multibody world's default). */
+int32_t rsa_world_set_solver(rsa_world *world, int32_t iterations, int32_t friction_directions);
 
 /** Adds a multibody to a multibody world (RSA_ERR_BAD_ARG in a rigid-only world); writes its id to `out_id`. RSA_ERR_BAD_ARG names no field:
  *  the Rust side validates descriptions before calling. */

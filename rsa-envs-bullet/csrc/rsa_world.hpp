@@ -80,6 +80,11 @@ struct MultiBody {
     std::vector<btScalar> upper;
     std::vector<btScalar> command;
     std::vector<btMultiBodyJointMotor *> motor;
+    // Rotor inertia (0 = none; PD joints ignore it) and the torque the rotor transmitted to the
+    // link in the last physics step (see apply_commands in rsa_multibody.cpp).
+    std::vector<btScalar> armature;
+    std::vector<btScalar> transmitted;
+    std::vector<bool> limited;
     // Scratch space of forwardKinematics / updateCollisionObjectWorldTransforms (no allocation per step).
     btAlignedObjectArray<btQuaternion> scratch_q;
     btAlignedObjectArray<btVector3> scratch_v;

@@ -1,6 +1,8 @@
 //! rsa-envs-bullet: the tasks of the paper on Debian's Bullet, through a small C++ shim.
 //!
-//! The point maze ([`PointMaze`], tasks `point-imaze` and `point-imaze-trap`) is built from a
+//! The ant ([`AntEnv`], tasks `ant-open` and `ant-open-trap`) is a Featherstone multibody in an
+//! open arena built by the same maze builder. The point maze ([`PointMaze`], tasks `point-imaze`
+//! and `point-imaze-trap`) is built from a
 //! GR-style text map ([`MazeMap`] -> [`MazeLayout`]) into a Bullet [`World`]. All `unsafe` code lives
 //! in the private `ffi` module; everything else is safe Rust.
 
@@ -17,11 +19,17 @@ pub use ffi::{
 mod maze;
 mod point_maze;
 
-pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
+pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, add_static_maze, build_scene};
 pub use point_maze::{
     POINT_IMAZE, POINT_IMAZE_TRAP, PointMaze, PointMazeConfig, PointMazeFactory, PointMazeTrapConfig,
     point_maze_defaults, point_maze_tasks,
 };
+mod ant;
 mod bench;
+
+pub use ant::{
+    ANT_JOINTS, ANT_OPEN, ANT_OPEN_TRAP, ANT_STATE_DIM, AntConfig, AntEnv, AntFactory, AntOutline,
+    AntTrapConfig, MIN_PIT_DEPTH, ant_defaults, ant_tasks, leg_directions,
+};
 
 pub use bench::{BenchOptions, EnvBenchReport, GR_POINT_MAZE_STEPS_PER_SEC, bench_env};

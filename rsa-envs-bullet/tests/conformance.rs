@@ -21,3 +21,14 @@ fn point_imaze_trap_passes_check_env() {
             .unwrap_or_else(|e| panic!("frame_skip {k}: {e}"));
     }
 }
+
+#[test]
+fn ant_tasks_pass_check_env() {
+    use rsa_envs_bullet::{AntConfig, AntFactory};
+    for (name, cfg) in [("ant-open", AntConfig::default()), ("ant-open-trap", AntConfig::trap_default())] {
+        for cell in [4.0, 2.0] {
+            let f = AntFactory::new(name, cfg.clone().with_cell_size(cell)).expect("factory");
+            check_env(&f, &EnvCheck::default()).unwrap_or_else(|e| panic!("{name}, cell {cell}: {e}"));
+        }
+    }
+}

@@ -70,6 +70,11 @@ pub enum LoopEvent {
         /// The env's report.
         detail: String,
     },
+    /// The task reported an event of its physics (e.g. the ant flipped over).
+    Env {
+        /// What happened.
+        env_event: crate::EnvEvent,
+    },
     /// An evaluation ran.
     Evaluation {
         /// Success rate.

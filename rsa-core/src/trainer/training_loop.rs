@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::run_dir::{EventKind, LoopEvent};
 use super::supervisor::cause_key;
 use super::{Evaluator, MetricsRow, Progress, ProgressInfo, RunDir, Summary, Supervisor, TrainerEvent};
-use crate::{Agent, AgentEvent, Env, EnvError, Error, Observation, ResetCause, StepRecord};
+use crate::{Agent, AgentEvent, Env, EnvError, EnvEvent, Error, Observation, ResetCause, StepRecord};
 
 /// Configuration of the [`Trainer`] loop.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -51,6 +51,8 @@ pub struct Trainer {
     evaluator: Evaluator,
     run_dir: Option<RunDir>,
     state: LoopState,
+    /// Scratch for [`Env::drain_events`] (events of the training env only).
+    env_events: Vec<EnvEvent>,
 }
 
 impl Trainer {
@@ -73,7 +75,7 @@ impl Trainer {
             last_success: None,
             wall_time_s: 0.0,
         };
-        Self { cfg, task, env, agent, supervisor, evaluator, run_dir, state }
+        Self { cfg, task, env, agent, supervisor, evaluator, run_dir, state, env_events: Vec::new() }
     }
 
     /// Env steps done.
@@ -147,6 +149,14 @@ impl Trainer {
                 Err(e) => return Err(e.into()),
             }
             self.state.env_step += 1;
+            self.env.drain_events(&mut self.env_events);
+            if !self.env_events.is_empty() {
+                let mut events = std::mem::take(&mut self.env_events);
+                for env_event in events.drain(..) {
+                    self.log(EventKind::Loop(LoopEvent::Env { env_event }))?;
+                }
+                self.env_events = events;
+            }
             self.env.observe_into(&mut next.state, &mut next.achieved_goal);
             let fb = self.agent.observe(StepRecord {
                 obs: &obs,

@@ -74,9 +74,10 @@ pub enum Joint {
         actuation: Actuation,
         /// Viscous damping in N m s/rad (torque `-damping * qdot` every physics step).
         damping: Real,
-        /// Rotor inertia about the axis in kg m^2, added to the link's inertia (MuJoCo's
-        /// `armature`, approximated: exact in joint space only when the axis is a principal axis of
-        /// the link frame, and it also rotates with the link).
+        /// Rotor inertia in joint space in kg m^2 (MuJoCo's `armature`), for torque and passive
+        /// joints: a rotor `A w' = torque - damping w - (torque passed to the link)` that a velocity
+        /// motor (at most the torque bound, at least 1 N m) makes the joint follow. 0 = none;
+        /// ignored by PD joints.
         armature: Real,
     },
     /// Welded to the parent: no coordinate.

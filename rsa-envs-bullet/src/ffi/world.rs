@@ -184,6 +184,17 @@ impl World {
         unsafe { sys::rsa_world_is_multibody(self.raw.as_ptr()) != 0 }
     }
 
+    /// Constraint solver iterations per physics step (1..=1000; Bullet's default 10) and
+    /// friction directions per contact point (1 = along the sliding velocity only, 2 = two
+    /// orthogonal directions: the multibody world's default).
+    pub fn set_solver(&mut self, iterations: u32, friction_directions: u32) -> Result<(), Error> {
+        let it = i32::try_from(iterations).unwrap_or(i32::MAX);
+        let fd = i32::try_from(friction_directions).unwrap_or(i32::MAX);
+        // SAFETY: live, exclusively borrowed world; scalars only.
+        let code = unsafe { sys::rsa_world_set_solver(self.raw.as_ptr(), it, fd) };
+        check("rsa_world_set_solver", code)
+    }
+
     /// Contacts created from now on are kept (speculatively) while bodies are closer than
     /// `threshold` metres; keep it above the largest motion per physics step. 0 = Bullet's default.
     pub fn set_contact_threshold(&mut self, threshold: Real) -> Result<(), Error> {

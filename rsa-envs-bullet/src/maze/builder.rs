@@ -26,18 +26,26 @@ pub fn build_scene(
 ) -> Result<MazeScene, Error> {
     let mut world = World::new([0.0, 0.0, -gravity])?;
     world.set_contact_threshold((2.0 * max_step_motion).max(0.02))?;
-    let t = layout.floor_thickness();
-    for slab in floor_slabs(layout.bounds(), layout.pits()) {
-        add_box(&mut world, &slab, -t, 0.0)?;
-    }
-    for pit in layout.pits() {
-        add_box(&mut world, pit, -t, -layout.pit_depth())?;
-    }
-    for wall in layout.walls() {
-        add_box(&mut world, wall, 0.0, layout.wall_height())?;
-    }
+    add_static_maze(&mut world, layout)?;
     let agent = world.add_sphere(agent)?;
     Ok(MazeScene { world, agent })
+}
+
+/// The static maze bodies in any world: floor slabs with the pits cut out, the pits' lower
+/// floors, then the merged wall blocks. Returns the ids of the floor slabs (pit floors excluded).
+pub fn add_static_maze(world: &mut World, layout: &MazeLayout) -> Result<Vec<BodyId>, Error> {
+    let t = layout.floor_thickness();
+    let mut floors = Vec::new();
+    for slab in floor_slabs(layout.bounds(), layout.pits()) {
+        floors.push(add_box(world, &slab, -t, 0.0)?);
+    }
+    for pit in layout.pits() {
+        add_box(world, pit, -t, -layout.pit_depth())?;
+    }
+    for wall in layout.walls() {
+        add_box(world, wall, 0.0, layout.wall_height())?;
+    }
+    Ok(floors)
 }
 
 /// Adds the box `rect x [z0, z1]`.
