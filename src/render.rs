@@ -5,7 +5,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use rsa_envs_bullet::{MazeLayout, Rect as WorldRect};
+use rsa_envs_bullet::{AntOutline, MazeLayout, Rect as WorldRect};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -390,10 +390,57 @@ pub fn render_maze_png(layout: &MazeLayout, overlay: &Overlay, path: &Path) -> R
     area.present().map_err(draw_err(&name))
 }
 
+/// Colour of the ant's legs.
+pub const ANT_LEGS: Rgb = Rgb(120, 84, 40);
+/// Colour of the ant's torso.
+pub const ANT_TORSO: Rgb = Rgb(168, 118, 56);
+
+/// The ant seen from above, for drawing at [`DEFAULT_PIXELS_PER_METRE`]: each leg as a line as
+/// wide as its capsules (torso centre, hip, ankle, foot), then the torso as a disc.
+pub fn ant_layers(outline: &AntOutline) -> Vec<Layer> {
+    let width = ((2.0 * outline.capsule_radius * DEFAULT_PIXELS_PER_METRE).round() as u32).max(1);
+    let mut layers: Vec<Layer> = outline
+        .legs
+        .iter()
+        .map(|leg| Layer::Trajectory { points: leg.to_vec(), color: ANT_LEGS, width })
+        .collect();
+    let feet = outline.legs.iter().map(|leg| leg[3]).collect();
+    layers.push(Layer::Points { points: feet, color: ANT_LEGS, radius: outline.capsule_radius });
+    layers.push(Layer::Points {
+        points: vec![outline.torso],
+        color: ANT_TORSO,
+        radius: outline.torso_radius,
+    });
+    layers
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use rsa_envs_bullet::{PointMazeConfig, PointMazeFactory};
+
+    #[test]
+    fn the_ant_is_drawn_over_its_arena() {
+        use rsa_envs_bullet::{AntConfig, AntFactory};
+        let f =
+            AntFactory::new("ant-open-trap", AntConfig::trap_default().with_cell_size(2.0)).expect("factory");
+        let outline = f.make_ant().expect("ant").outline().expect("outline");
+        let overlay = Overlay { layers: ant_layers(&outline) };
+        let (buf, (w, h)) = render_maze_rgb(f.layout(), &overlay, DEFAULT_PIXELS_PER_METRE).expect("draw");
+        let canvas = MazeCanvas::new(f.layout(), DEFAULT_PIXELS_PER_METRE).expect("canvas");
+        let px = |x: f32, y: f32| {
+            let (i, j) = canvas.to_pixel(x, y);
+            let k = 3 * (j as usize * w as usize + i as usize);
+            Rgb(buf[k], buf[k + 1], buf[k + 2])
+        };
+        assert_eq!((w, h), (1400, 1000));
+        let [x, y] = outline.torso;
+        assert_eq!(px(x, y), ANT_TORSO, "torso at the nominal cell centre ({x}, {y})");
+        let foot = outline.legs[0][3];
+        assert_eq!(px(foot[0], foot[1]), ANT_LEGS, "front-left foot at {foot:?}");
+        assert!(foot[0] > x && foot[1] > y, "the front-left leg points to +x +y");
+        assert_ne!(px(x + 0.7, y - 0.0), ANT_LEGS, "between the legs is floor");
+    }
 
     #[test]
     fn canvas_puts_the_origin_one_cell_in_from_the_bottom_left() {

@@ -9,6 +9,117 @@
 using rsa_detail::finite_n;
 using rsa_detail::MultiBody;
 
+// Joint-space constraint rows on one multibody. Bullet's joint motor and limit constraints
+// name the multibody as both body A and body B (B with a zero Jacobian), so every row computes
+// the multibody's response to a unit impulse twice; with no body B here (the other side is the
+// solver's fixed body) each row computes it once: the ant's 8 rotor rows cost half.
+class JointConstraint : public btMultiBodyConstraint {
+public:
+    JointConstraint(btMultiBody *body, int link, int rows, bool unilateral, int type)
+        : btMultiBodyConstraint(body, nullptr, link, -1, rows, unilateral, type) {}
+
+    void finalizeMultiDof() override {
+        allocateJacobiansMultiDof();
+        const int offset = 6 + m_bodyA->getLink(m_linkA).m_dofOffset;
+        // Row 0 measures +qdot, row 1 (limits only) -qdot.
+        for (int r = 0; r < m_numRows; ++r) jacobianA(r)[offset] = r == 0 ? 1 : -1;
+        m_numDofsFinalized = m_jacSizeBoth;
+    }
+
+    int getIslandIdA() const override {
+        if (const btMultiBodyLinkCollider *col = m_bodyA->getBaseCollider()) return col->getIslandTag();
+        for (int i = 0; i < m_bodyA->getNumLinks(); ++i) {
+            if (const btMultiBodyLinkCollider *col = m_bodyA->getLink(i).m_collider) return col->getIslandTag();
+        }
+        return -1;
+    }
+
+    int getIslandIdB() const override { return -1; }
+
+    void debugDraw(btIDebugDraw *) override {}
+
+protected:
+    // Appends row `r` with impulse bounds [lo, hi] aiming at joint-space velocity `desired`
+    // (along the row's sign); returns the row and writes the current row velocity to `rel_vel`.
+    btMultiBodySolverConstraint &add_row(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                                         const btContactSolverInfo &info, int r, btScalar lo, btScalar hi,
+                                         btScalar desired, btScalar &rel_vel) {
+        if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+        btMultiBodySolverConstraint &c = rows.expandNonInitializing();
+        c.m_orgConstraint = this;
+        c.m_orgDofIndex = r;
+        c.m_solverBodyIdA = data.m_fixedBodyId;
+        c.m_solverBodyIdB = data.m_fixedBodyId;
+        const btVector3 zero(0, 0, 0);
+        rel_vel = fillMultiBodyConstraint(c, data, jacobianA(r), nullptr, zero, zero, zero, zero, 0, info, lo, hi, true,
+                                          1, false, desired);
+        c.m_contactNormal1.setZero();
+        c.m_contactNormal2.setZero();
+        c.m_relpos1CrossNormal.setZero();
+        c.m_relpos2CrossNormal.setZero();
+        return c;
+    }
+};
+
+// Drives a joint's velocity to a target with a bounded impulse: the rotor of an armature joint
+// and the PD motor (targets set by apply_commands every physics step).
+class JointVelocityMotor : public JointConstraint {
+public:
+    JointVelocityMotor(btMultiBody *body, int link)
+        : JointConstraint(body, link, 1, false, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR) {}
+
+    void set(btScalar target_velocity, btScalar max_impulse) {
+        m_target = target_velocity;
+        m_maxAppliedImpulse = max_impulse;
+    }
+
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override {
+        btScalar rel_vel = 0;
+        add_row(rows, data, info, 0, -m_maxAppliedImpulse, m_maxAppliedImpulse, m_target, rel_vel);
+    }
+
+private:
+    btScalar m_target = 0;
+};
+
+// Joint limits with speculative rows. Bullet 3.24's btMultiBodyJointLimitConstraint creates a row
+// only once the joint is past its limit and, with split impulses on (the default), corrects the
+// position only beyond 0.04 rad, so a large torque drives a joint far through its limit (17
+// degrees at the ant's 150 N m, measured). Here a row exists whenever the joint can reach the
+// limit within about one step, allowing exactly the approach speed that closes the gap (as
+// Bullet's speculative contacts do); past the limit the same row adds an ERP position correction
+// (Featherstone bodies do not support split impulses).
+class SpeculativeJointLimit : public JointConstraint {
+public:
+    SpeculativeJointLimit(btMultiBody *body, int link, btScalar lower, btScalar upper)
+        : JointConstraint(body, link, 2, true, MULTIBODY_CONSTRAINT_LIMIT), m_lower(lower), m_upper(upper) {
+        m_maxAppliedImpulse = 1e4;
+    }
+
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override {
+        const btScalar q = m_bodyA->getJointPos(m_linkA);
+        const btScalar reach = 2 * btFabs(m_bodyA->getJointVel(m_linkA)) * info.m_timeStep + btScalar(0.02);
+        const btScalar gaps[2] = {q - m_lower, m_upper - q};
+        for (int r = 0; r < 2; ++r) {
+            const btScalar gap = gaps[r];
+            if (gap > reach) continue;
+            btScalar rel_vel = 0;
+            btMultiBodySolverConstraint &c = add_row(rows, data, info, r, 0, m_maxAppliedImpulse, 0, rel_vel);
+            // Approaching is allowed up to closing the gap this step; past the limit, push back.
+            btScalar velocity_error = -rel_vel;
+            if (gap > 0) velocity_error -= gap / info.m_timeStep;
+            const btScalar position_error = gap < 0 ? -gap * info.m_erp / info.m_timeStep : 0;
+            c.m_rhs = (position_error + velocity_error) * c.m_jacDiagABInv;
+            c.m_rhsPenetration = 0;
+        }
+    }
+
+private:
+    btScalar m_lower, m_upper;
+};
+
 namespace {
 
 constexpr btScalar kPi = btScalar(3.14159265358979323846);
@@ -170,20 +281,16 @@ void apply_commands(MultiBody &m, btScalar dt) {
                 const btScalar q = mb->getJointPos(link);
                 w = btClamped(w, (m.lower[d] - q) / dt, (m.upper[d] - q) / dt);
             }
-            btMultiBodyJointMotor *motor = m.motor[d];
-            motor->setPositionTarget(0, 0);
-            motor->setVelocityTarget(w, 1);
-            motor->setMaxAppliedImpulse(std::max(m.max_effort[d], btScalar(1)) * dt);
+            m.motor[d]->set(w, std::max(m.max_effort[d], btScalar(1)) * dt);
             continue;
         }
         btScalar tau = -m.damping[d] * qd;
         if (m.actuation[d] == RSA_ACT_TORQUE) {
             tau += btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
         } else if (m.actuation[d] == RSA_ACT_POSITION) {
-            btMultiBodyJointMotor *motor = m.motor[d];
-            motor->setPositionTarget(m.command[d], m.kp[d]);
-            motor->setVelocityTarget(0, m.kd[d]);
-            motor->setMaxAppliedImpulse(m.max_effort[d] * dt);
+            // Bullet's joint motor law: velocity target kp (target - q) / dt + (1 - kd) qdot.
+            const btScalar q = mb->getJointPos(link);
+            m.motor[d]->set(m.kp[d] * (m.command[d] - q) / dt + (1 - m.kd[d]) * qd, m.max_effort[d] * dt);
         }
         if (tau != 0) mb->addJointTorque(link, tau);
     }
@@ -229,55 +336,6 @@ btMultiBodyLinkCollider *collider_of(const MultiBody &m, int32_t link) {
     if (link < 0 || link >= m.body->getNumLinks()) return nullptr;
     return m.body->getLink(link).m_collider;
 }
-
-// Bullet 3.24's btMultiBodyJointLimitConstraint creates a limit row only once the joint is past
-// the limit, and with split impulses on (the default) it corrects the position error only beyond
-// 0.04 rad, so a large torque drives a joint far through its limit (17 degrees at the ant's
-// 150 N m, measured). This subclass makes the rows speculative: a row exists whenever the joint
-// can reach the limit within about one step, allowing exactly the approach velocity that closes
-// the gap (as Bullet's speculative contacts do), and past the limit it adds an ERP position
-// correction in the same row (Featherstone bodies do not support split impulses).
-class SpeculativeJointLimit : public btMultiBodyJointLimitConstraint {
-public:
-    SpeculativeJointLimit(btMultiBody *body, int link, btScalar lower, btScalar upper)
-        : btMultiBodyJointLimitConstraint(body, link, lower, upper) {
-        m_maxAppliedImpulse = 1e4;
-    }
-
-    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
-                              const btContactSolverInfo &info) override {
-        if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
-        const btScalar q = m_bodyA->getJointPos(m_linkA);
-        const btScalar reach = 2 * btFabs(m_bodyA->getJointVel(m_linkA)) * info.m_timeStep + btScalar(0.02);
-        setPosition(0, q - m_lowerBound);
-        setPosition(1, m_upperBound - q);
-        for (int row = 0; row < getNumRows(); ++row) {
-            const btScalar gap = getPosition(row);
-            if (gap > reach) continue;
-            const btScalar direction = row ? -1 : 1;
-            btMultiBodySolverConstraint &c = rows.expandNonInitializing();
-            c.m_orgConstraint = this;
-            c.m_orgDofIndex = row;
-            c.m_multiBodyA = m_bodyA;
-            c.m_multiBodyB = m_bodyB;
-            const btVector3 zero(0, 0, 0);
-            const btScalar rel_vel = fillMultiBodyConstraint(c, data, jacobianA(row), jacobianB(row), zero, zero, zero,
-                                                             zero, 0, info, 0, m_maxAppliedImpulse);
-            c.m_contactNormal1.setZero();
-            c.m_contactNormal2.setZero();
-            const btMultibodyLink &link = m_bodyA->getLink(m_linkA);
-            const btVector3 axis = direction * quatRotate(link.m_cachedWorldTransform.getRotation(), link.m_axes[0].m_topVec);
-            c.m_relpos1CrossNormal = axis;
-            c.m_relpos2CrossNormal = -axis;
-            // Approaching is allowed up to closing the gap this step; past the limit, push back.
-            btScalar velocity_error = -rel_vel;
-            if (gap > 0) velocity_error -= gap / info.m_timeStep;
-            const btScalar position_error = gap < 0 ? -gap * info.m_erp / info.m_timeStep : 0;
-            c.m_rhs = (position_error + velocity_error) * c.m_jacDiagABInv;
-            c.m_rhsPenetration = 0;
-        }
-    }
-};
 
 bool valid_link_desc(const rsa_link_desc &l, int32_t index, int32_t n_shapes) {
     if (l.parent < -1 || l.parent >= index) return false;
@@ -430,7 +488,7 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
         }
         for (int32_t d = 0; d < m->dof(); ++d) {
             if (m->actuation[d] != RSA_ACT_POSITION && !(m->armature[d] > 0)) continue;
-            auto motor = std::make_unique<btMultiBodyJointMotor>(mb, m->dof_link[d], 0, 0);
+            auto motor = std::make_unique<JointVelocityMotor>(mb, m->dof_link[d]);
             m->motor[d] = motor.get();
             m->constraints.push_back(std::move(motor));
             world->mb_world->addMultiBodyConstraint(m->constraints.back().get());

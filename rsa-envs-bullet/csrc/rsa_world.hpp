@@ -58,6 +58,8 @@ struct ThresholdDispatcher : public btCollisionDispatcher {
 
 }  // namespace rsa_detail
 
+class JointVelocityMotor;  // rsa_multibody.cpp
+
 namespace rsa_detail {
 
 // One multibody in a world, with everything it owns besides the shapes (those live in
@@ -79,7 +81,7 @@ struct MultiBody {
     std::vector<btScalar> lower;
     std::vector<btScalar> upper;
     std::vector<btScalar> command;
-    std::vector<btMultiBodyJointMotor *> motor;
+    std::vector<JointVelocityMotor *> motor;
     // Rotor inertia (0 = none; PD joints ignore it) and the torque the rotor transmitted to the
     // link in the last physics step (see apply_commands in rsa_multibody.cpp).
     std::vector<btScalar> armature;

@@ -1,18 +1,26 @@
-//! Prints the env and bare Bullet step rates of a point maze task as JSON.
+//! Prints the env and bare Bullet step rates of a point maze or ant task.
 //!
-//! `cargo run --release -p rsa-envs-bullet --example bench_env -- [point-imaze|point-imaze-trap] [steps] [frame_skip]`
+//! `cargo run --release -p rsa-envs-bullet --example bench_env -- [point-imaze|point-imaze-trap|ant-open|ant-open-trap] [steps] [frame_skip] [cell_size]`
+//! (`JSON=1` prints JSON; `cell_size` applies to the ant tasks only.)
 
-use rsa_envs_bullet::{BenchOptions, PointMazeConfig, bench_env};
+use rsa_envs_bullet::{AntConfig, BenchOptions, PointMazeConfig, bench_ant_env, bench_env};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let task = args.get(1).map_or("point-imaze", String::as_str);
     let steps = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(200_000);
     let frame_skip = args.get(3).and_then(|s| s.parse().ok());
-    let cfg =
-        if task.ends_with("trap") { PointMazeConfig::trap_default() } else { PointMazeConfig::default() };
+    let cell: Option<f32> = args.get(4).and_then(|s| s.parse().ok());
     let opts = BenchOptions { steps, frame_skip, ..BenchOptions::default() };
-    match bench_env(task, &cfg, &opts) {
+    let report = if task.starts_with("ant") {
+        let cfg = if task.ends_with("trap") { AntConfig::trap_default() } else { AntConfig::default() };
+        bench_ant_env(task, &cell.map_or(cfg.clone(), |c| cfg.with_cell_size(c)), &opts)
+    } else {
+        let cfg =
+            if task.ends_with("trap") { PointMazeConfig::trap_default() } else { PointMazeConfig::default() };
+        bench_env(task, &cfg, &opts)
+    };
+    match report {
         Ok(r) if std::env::var_os("JSON").is_some() => {
             println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default())
         }

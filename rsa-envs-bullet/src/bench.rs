@@ -1,6 +1,7 @@
-//! `rsa bench env`: env steps per second with random actions beside the bare Bullet step rate.
+//! `rsa bench env`: env steps per second with random actions beside the bare Bullet step rate and
+//! the Python/MuJoCo peer's figures.
 
-use crate::{PointMazeConfig, PointMazeFactory, Real};
+use crate::{AntConfig, AntFactory, PointMazeConfig, PointMazeFactory, Real};
 use rand::RngExt;
 use rsa_core::{EnvError, EnvFactory};
 use serde::Serialize;
@@ -49,43 +50,99 @@ pub struct EnvBenchReport {
     pub bare_us_per_step: f64,
     /// Env overhead over bare stepping: `100 * (env_us / bare_us - 1)`.
     pub overhead_pct: f64,
-    /// Manual resets done during the timed env runs (all runs together).
+    /// Manual resets (irreversible states and blow-ups) during the timed env runs (all runs together).
     pub manual_resets: u64,
     /// Microseconds per `manual_reset` (a world rebuild), timed over 1000 resets.
     pub reset_us: f64,
+    /// The peer figures compared with (../shared/PEERS.md).
+    pub peer: Peer,
+    /// Env steps/s over the peer's env steps/s.
+    pub vs_peer_env: f64,
+    /// Env steps/s over bare MuJoCo's steps/s on the peer's model.
+    pub vs_peer_bare: f64,
 }
 
-/// Measures task `name` built from `cfg`: `opts.repeats` timed runs of `opts.steps` random-action
-/// env steps (a manual reset whenever the agent is irreversible, as a supervisor would), and as many
-/// runs of the bare C++ loop on a fresh world of the same scene. Single-threaded.
+/// A Python/MuJoCo figure of ../shared/PEERS.md to compare with.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Peer {
+    /// The peer task.
+    pub name: &'static str,
+    /// Its env steps per second (Gymnasium-Robotics on MuJoCo, random actions).
+    pub env_steps_per_sec: f64,
+    /// Bare MuJoCo stepping of the same model (the best peer engine's ceiling), steps per second.
+    pub bare_steps_per_sec: f64,
+}
+
+/// GR PointMaze_UMaze-v3: 40,698 env steps/s, bare MuJoCo 2.5 us per step.
+pub const GR_POINT_MAZE: Peer =
+    Peer { name: "GR PointMaze_UMaze-v3", env_steps_per_sec: 40_698.0, bare_steps_per_sec: 1e6 / 2.5 };
+
+/// GR AntMaze_Open-v5: 3,169 env steps/s, bare MuJoCo 265 us per step.
+pub const GR_ANT_MAZE: Peer =
+    Peer { name: "GR AntMaze_Open-v5", env_steps_per_sec: 3_169.0, bare_steps_per_sec: 1e6 / 265.0 };
+
+/// Gymnasium-Robotics PointMaze_UMaze-v3 env steps/s on this machine kind (../shared/PEERS.md).
+pub const GR_POINT_MAZE_STEPS_PER_SEC: f64 = GR_POINT_MAZE.env_steps_per_sec;
+
+/// Measures point maze task `name` built from `cfg`: `opts.repeats` timed runs of `opts.steps`
+/// random-action env steps (a manual reset whenever the agent is irreversible, as a supervisor
+/// would), and as many runs of the bare C++ loop on a fresh world of the same scene. Single-threaded.
 pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Result<EnvBenchReport, EnvError> {
     let cfg = match opts.frame_skip {
         Some(k) => cfg.clone().with_frame_skip(k),
         None => cfg.clone(),
     };
     let factory = PointMazeFactory::new(name, cfg.clone())?;
+    let bare = |rep: u64| factory.make_maze()?.bench_bare(opts.steps, opts.seed.wrapping_add(rep));
+    measure(name, &factory, bare, opts, (cfg.frame_skip, cfg.dt), GR_POINT_MAZE)
+}
+
+/// Measures ant task `name` built from `cfg` as [`bench_env`] does (the bare loop applies fresh
+/// random torques every control step in C++). Single-threaded.
+pub fn bench_ant_env(name: &str, cfg: &AntConfig, opts: &BenchOptions) -> Result<EnvBenchReport, EnvError> {
+    let cfg = match opts.frame_skip {
+        Some(k) => cfg.clone().with_frame_skip(k),
+        None => cfg.clone(),
+    };
+    let factory = AntFactory::new(name, cfg.clone())?;
+    let bare = |rep: u64| factory.make_ant()?.bench_bare(opts.steps, opts.seed.wrapping_add(rep));
+    measure(name, &factory, bare, opts, (cfg.frame_skip, cfg.dt), GR_ANT_MAZE)
+}
+
+/// The shared timing loop: env runs through `dyn Env` (uniform random actions, a manual reset
+/// whenever irreversible or blown up), alternating with `bare(rep)` runs; medians.
+fn measure(
+    name: &str,
+    factory: &dyn EnvFactory,
+    mut bare: impl FnMut(u64) -> Result<f64, EnvError>,
+    opts: &BenchOptions,
+    (frame_skip, dt): (u32, f32),
+    peer: Peer,
+) -> Result<EnvBenchReport, EnvError> {
     let repeats = opts.repeats.max(1);
     let mut env_secs = Vec::with_capacity(repeats);
     let mut bare_secs = Vec::with_capacity(repeats);
     let mut manual_resets = 0;
+    let dim = factory.spec().action_dim;
     for rep in 0..repeats {
         let mut env = factory.make(opts.seed)?;
         let mut rng = rsa_core::stream(opts.seed.wrapping_add(rep as u64), "bench-env");
-        let mut action = [0.0f32; 2];
+        let mut action = vec![0.0f32; dim];
         let t0 = Instant::now();
         for _ in 0..opts.steps {
-            action[0] = rng.random_range(-1.0..=1.0);
-            action[1] = rng.random_range(-1.0..=1.0);
-            env.step(&action)?;
-            if env.is_irreversible() {
+            for a in action.iter_mut() {
+                *a = rng.random_range(-1.0..=1.0);
+            }
+            let stepped = env.step(&action);
+            if matches!(stepped, Err(EnvError::PhysicsBlowUp { .. })) || env.is_irreversible() {
                 env.manual_reset(&mut rng)?;
                 manual_resets += 1;
+            } else {
+                stepped?;
             }
         }
         env_secs.push(t0.elapsed().as_secs_f64());
-
-        let mut maze = factory.make_maze()?;
-        bare_secs.push(maze.bench_bare(opts.steps, opts.seed.wrapping_add(rep as u64))?);
+        bare_secs.push(bare(rep as u64)?);
     }
     let mut env = factory.make(opts.seed)?;
     let mut rng = rsa_core::stream(opts.seed, "bench-reset");
@@ -100,8 +157,8 @@ pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Resu
     Ok(EnvBenchReport {
         task: name.to_string(),
         steps: opts.steps,
-        frame_skip: cfg.frame_skip,
-        dt: cfg.dt,
+        frame_skip,
+        dt,
         precision: if std::mem::size_of::<Real>() == 8 { "f64" } else { "f32" },
         env_steps_per_sec: n / env_s,
         env_us_per_step: 1e6 * env_s / n,
@@ -110,14 +167,14 @@ pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Resu
         overhead_pct: 100.0 * (env_s / bare_s - 1.0),
         manual_resets,
         reset_us,
+        peer,
+        vs_peer_env: n / env_s / peer.env_steps_per_sec,
+        vs_peer_bare: n / env_s / peer.bare_steps_per_sec,
     })
 }
 
 /// Manual resets timed for [`EnvBenchReport::reset_us`].
 const RESETS_TIMED: u32 = 1000;
-
-/// Gymnasium-Robotics PointMaze_UMaze-v3 env steps/s on this machine kind (../shared/PEERS.md).
-pub const GR_POINT_MAZE_STEPS_PER_SEC: f64 = 40_698.0;
 
 impl std::fmt::Display for EnvBenchReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -134,11 +191,14 @@ impl std::fmt::Display for EnvBenchReport {
         )?;
         writeln!(
             f,
-            "  env   {:>12.0} steps/s  {:>7.2} us/step  ({:.1}x GR PointMaze's {:.0} steps/s)",
+            "  env   {:>12.0} steps/s  {:>7.2} us/step  ({:.2}x {}'s {:.0} steps/s, {:.2}x its bare MuJoCo {:.0})",
             self.env_steps_per_sec,
             self.env_us_per_step,
-            self.env_steps_per_sec / GR_POINT_MAZE_STEPS_PER_SEC,
-            GR_POINT_MAZE_STEPS_PER_SEC
+            self.vs_peer_env,
+            self.peer.name,
+            self.peer.env_steps_per_sec,
+            self.vs_peer_bare,
+            self.peer.bare_steps_per_sec
         )?;
         write!(
             f,
@@ -167,5 +227,15 @@ mod tests {
         assert!((r.overhead_pct - 100.0 * (r.env_us_per_step / r.bare_us_per_step - 1.0)).abs() < 1e-6);
         let text = r.to_string();
         assert!(text.contains("point-imaze-trap") && text.contains("bare"), "{text}");
+        assert_eq!(r.peer, GR_POINT_MAZE);
+    }
+
+    #[test]
+    fn the_ant_bench_runs_both_loops() {
+        let opts = BenchOptions { steps: 50, frame_skip: None, repeats: 1, seed: 1 };
+        let r = bench_ant_env("ant-open", &AntConfig::default().with_cell_size(2.0), &opts).expect("bench");
+        assert_eq!((r.frame_skip, r.peer), (5, GR_ANT_MAZE));
+        assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0);
+        assert!((r.vs_peer_env * GR_ANT_MAZE.env_steps_per_sec - r.env_steps_per_sec).abs() < 1e-6);
     }
 }

@@ -32,4 +32,7 @@ pub use ant::{
     AntTrapConfig, MIN_PIT_DEPTH, ant_defaults, ant_tasks, leg_directions,
 };
 
-pub use bench::{BenchOptions, EnvBenchReport, GR_POINT_MAZE_STEPS_PER_SEC, bench_env};
+pub use bench::{
+    BenchOptions, EnvBenchReport, GR_ANT_MAZE, GR_POINT_MAZE, GR_POINT_MAZE_STEPS_PER_SEC, Peer,
+    bench_ant_env, bench_env,
+};

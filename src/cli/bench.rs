@@ -1,7 +1,7 @@
 //! `rsa bench`: env, linear-model and learner throughput, as text or JSON.
 
 use clap::{Args, Subcommand};
-use rsa::envs::{BenchOptions, bench_env};
+use rsa::envs::{BenchOptions, bench_ant_env, bench_env};
 use rsa::plugins::Registry;
 
 use super::CliError;
@@ -83,7 +83,7 @@ fn curriculum(registry: &Registry, a: &CurriculumArgs) -> Result<CurriculumRepor
 /// Arguments of `rsa bench env`.
 #[derive(Debug, Args)]
 pub struct EnvArgs {
-    /// Task (`point-imaze`, `point-imaze-trap`).
+    /// Task (`point-imaze`, `point-imaze-trap`, `ant-open`, `ant-open-trap`).
     #[arg(long)]
     pub task: String,
     /// Env steps per timed run.
@@ -95,6 +95,9 @@ pub struct EnvArgs {
     /// Timed runs (medians are reported).
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
+    /// Override task parameters: `--set cell_size=2.0` (keys of `[task]`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -147,10 +150,15 @@ fn print<T: serde::Serialize + std::fmt::Debug>(report: &T, json: bool) -> Resul
 pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
     match cmd {
         BenchCommand::Env(a) => {
-            let cfg = super::render::maze_config(registry, &a.task, &[])?;
             let opts = BenchOptions { steps: a.steps, frame_skip: a.frame_skip, repeats: a.repeats, seed: 0 };
-            let r =
-                bench_env(&a.task, &cfg, &opts).map_err(|e| rsa::plugins::PluginError::build(&a.task, e))?;
+            let r = if super::render::is_ant_task(&a.task) {
+                let cfg = super::render::ant_config(registry, &a.task, &a.set)?;
+                bench_ant_env(&a.task, &cfg, &opts)
+            } else {
+                let cfg = super::render::maze_config(registry, &a.task, &a.set)?;
+                bench_env(&a.task, &cfg, &opts)
+            }
+            .map_err(|e| rsa::plugins::PluginError::build(&a.task, e))?;
             if a.json {
                 print(&r, true)
             } else {

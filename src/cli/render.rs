@@ -1,18 +1,22 @@
-//! `rsa render`: a top-down PNG of a maze task, optionally with points and a trajectory.
+//! `rsa render`: a top-down PNG of a maze or ant task, optionally with points.
 
 use std::path::PathBuf;
 
 use clap::Args;
-use rsa::envs::{MazeLayout, POINT_IMAZE, POINT_IMAZE_TRAP, PointMazeConfig, PointMazeFactory};
+use rsa::envs::{
+    ANT_OPEN, ANT_OPEN_TRAP, AntConfig, AntFactory, MazeLayout, POINT_IMAZE, POINT_IMAZE_TRAP,
+    PointMazeConfig, PointMazeFactory,
+};
 use rsa::plugins::{PluginSection, Registry, apply_override};
-use rsa::render::{Overlay, Rgb, render_maze_png};
+use rsa::render::{Overlay, Rgb, ant_layers, render_maze_png};
 
 use super::CliError;
 
 /// Arguments of `rsa render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// Task to draw (`point-imaze`, `point-imaze-trap`).
+    /// Task to draw (`point-imaze`, `point-imaze-trap`, `ant-open`, `ant-open-trap`; the ant is
+    /// drawn at its nominal start).
     #[arg(long)]
     pub task: String,
     /// Output PNG (default: <task>.png).
@@ -26,16 +30,44 @@ pub struct RenderArgs {
     pub points: Vec<String>,
 }
 
-/// The resolved parameters (defaults merged, `set` overrides applied) of a maze task; other
-/// tasks are rejected with the list of maze tasks.
+/// The Bullet tasks `rsa render` and `rsa bench env` know.
+const BULLET_TASKS: [&str; 4] = [POINT_IMAZE, POINT_IMAZE_TRAP, ANT_OPEN, ANT_OPEN_TRAP];
+
+/// True for the ant tasks.
+pub fn is_ant_task(task: &str) -> bool {
+    task == ANT_OPEN || task == ANT_OPEN_TRAP
+}
+
+fn not_a_bullet_task(task: &str) -> CliError {
+    CliError::Plugin(rsa::plugins::PluginError::invalid(
+        "--task",
+        format!("\"{task}\""),
+        format!("a Bullet task: {}", BULLET_TASKS.join(", ")),
+    ))
+}
+
+/// The resolved parameters (defaults merged, `set` overrides applied) of a point maze task; other
+/// tasks are rejected with the list of Bullet tasks.
 pub fn maze_config(registry: &Registry, task: &str, set: &[String]) -> Result<PointMazeConfig, CliError> {
     if task != POINT_IMAZE && task != POINT_IMAZE_TRAP {
-        return Err(CliError::Plugin(rsa::plugins::PluginError::invalid(
-            "--task",
-            format!("\"{task}\""),
-            format!("a maze task: {POINT_IMAZE}, {POINT_IMAZE_TRAP}"),
-        )));
+        return Err(not_a_bullet_task(task));
     }
+    resolved(registry, task, set)
+}
+
+/// The resolved parameters of an ant task; other tasks are rejected with the list of Bullet tasks.
+pub fn ant_config(registry: &Registry, task: &str, set: &[String]) -> Result<AntConfig, CliError> {
+    if !is_ant_task(task) {
+        return Err(not_a_bullet_task(task));
+    }
+    resolved(registry, task, set)
+}
+
+fn resolved<T: serde::de::DeserializeOwned>(
+    registry: &Registry,
+    task: &str,
+    set: &[String],
+) -> Result<T, CliError> {
     let mut params = toml::Table::new();
     for s in set {
         apply_override(&mut params, s)?;
@@ -47,7 +79,7 @@ pub fn maze_config(registry: &Registry, task: &str, set: &[String]) -> Result<Po
         .map_err(|e: toml::de::Error| rsa::plugins::PluginError::Parse(format!("[task]: {}", e.message())))?)
 }
 
-/// The maze layout of a maze task with its resolved parameters.
+/// The maze layout of a point maze task with its resolved parameters.
 pub fn maze_layout(registry: &Registry, task: &str, set: &[String]) -> Result<MazeLayout, CliError> {
     let cfg = maze_config(registry, task, set)?;
     let f = PointMazeFactory::new(task, cfg).map_err(|e| rsa::plugins::PluginError::build(task, e))?;
@@ -68,9 +100,18 @@ fn parse_point(s: &str) -> Result<[f32; 2], CliError> {
 
 /// Draws the task.
 pub fn render(registry: &Registry, a: &RenderArgs) -> Result<(), CliError> {
-    let layout = maze_layout(registry, &a.task, &a.set)?;
     let points = a.points.iter().map(|p| parse_point(p)).collect::<Result<Vec<_>, _>>()?;
     let mut overlay = Overlay::new();
+    let layout = if is_ant_task(&a.task) {
+        let cfg = ant_config(registry, &a.task, &a.set)?;
+        let build = |e| rsa::plugins::PluginError::build(&a.task, e);
+        let f = AntFactory::new(&a.task, cfg).map_err(build)?;
+        let outline = f.make_ant().and_then(|ant| ant.outline()).map_err(build)?;
+        overlay.layers.extend(ant_layers(&outline));
+        f.layout().clone()
+    } else {
+        maze_layout(registry, &a.task, &a.set)?
+    };
     if !points.is_empty() {
         overlay = overlay.with_points(points, Rgb::ORANGE, 0.1);
     }
