@@ -4,7 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use rsa_core::trainer::Trainer;
-use rsa_envs_bullet::{MazeLayout, POINT_IMAZE, POINT_IMAZE_TRAP, PointMazeConfig, PointMazeFactory};
+use rsa_envs_bullet::{
+    ANT_OPEN, ANT_OPEN_TRAP, AntConfig, AntFactory, MazeLayout, POINT_IMAZE, POINT_IMAZE_TRAP,
+    PointMazeConfig, PointMazeFactory,
+};
 use rsa_plugins::{Experiment, ExperimentConfig, PluginKind, Registry};
 
 use super::{
@@ -55,12 +58,21 @@ pub fn evenly_spaced(n: usize, max: usize) -> Vec<usize> {
     v
 }
 
-/// The maze of a point-maze task section (resolved parameters).
+/// The maze (or ant arena) of a Bullet task section (resolved parameters).
 pub fn maze_of(cfg: &ExperimentConfig, registry: &Registry) -> Result<MazeLayout, VizError> {
     let task = cfg.task.kind.as_str();
+    if task == ANT_OPEN || task == ANT_OPEN_TRAP {
+        let resolved = registry.resolve(PluginKind::Task, "task", &cfg.task)?;
+        let ac: AntConfig = resolved.try_into().map_err(|e: toml::de::Error| {
+            VizError::Unsupported(format!("config.toml [task]: {}", e.message()))
+        })?;
+        let f = AntFactory::new(task, ac).map_err(|e| rsa_plugins::PluginError::build(task, e))?;
+        return Ok(f.layout().clone());
+    }
     if task != POINT_IMAZE && task != POINT_IMAZE_TRAP {
         return Err(VizError::Unsupported(format!(
-            "rsa viz draws maze tasks ({POINT_IMAZE}, {POINT_IMAZE_TRAP}); this run's task is \"{task}\""
+            "rsa viz draws the Bullet maze and arena tasks ({POINT_IMAZE}, {POINT_IMAZE_TRAP}, {ANT_OPEN}, \
+             {ANT_OPEN_TRAP}); this run's task is \"{task}\""
         )));
     }
     let resolved = registry.resolve(PluginKind::Task, "task", &cfg.task)?;
