@@ -190,3 +190,41 @@ fn custom_explorer_is_built_from_toml_and_called() {
     assert_eq!(seen_weight.load(Ordering::Relaxed), 25, "params reached the constructor");
     assert!(calls.load(Ordering::Relaxed) > 0, "the explorer was never called");
 }
+
+#[test]
+fn ant_tasks_resolve_from_toml_with_their_own_defaults() {
+    let reg = Registry::with_builtins();
+    for (kind, pits) in [("ant-open", 0), ("ant-open-trap", 2)] {
+        let text = std::fs::read_to_string(format!("{}/../configs/{kind}.toml", env!("CARGO_MANIFEST_DIR")))
+            .expect("ready config");
+        let cfg = ExperimentConfig::load(&text, &["task.frame_skip=2".to_string()], &reg).expect("config");
+        assert_eq!(cfg.task.kind, kind);
+        let p = &cfg.task.params;
+        assert_eq!((p["cell_size"].as_float(), p["frame_skip"].as_integer()), (Some(2.0), Some(2)));
+        assert_eq!(p["gear"].as_float(), Some(150.0), "defaults merged in");
+        let traps =
+            p["map"].as_array().expect("map").iter().map(|r| r.as_str().unwrap_or("").matches('t').count());
+        assert_eq!(traps.sum::<usize>(), pits, "{kind}: the trap variant keeps its own map");
+        let factory = reg.build_task(&cfg.task).expect("factory");
+        assert_eq!((factory.spec().state_dim, factory.spec().action_dim), (29, 8));
+        assert_eq!(factory.spec().has_irreversible_states, pits > 0);
+        let err = ExperimentConfig::load(&text, &["task.gearr=1".to_string()], &reg).unwrap_err().to_string();
+        assert!(err.contains("gearr"), "{err}");
+        let err =
+            ExperimentConfig::load(&text, &["task.pit_depth=0.5".to_string()], &reg).unwrap_err().to_string();
+        assert!(err.contains("pit_depth"), "{err}");
+    }
+}
+
+#[test]
+fn ant_compare_configs_plan_every_algorithm_on_the_ant() {
+    let reg = Registry::with_builtins();
+    for kind in ["ant-open", "ant-open-trap"] {
+        let path = format!("{}/../configs/compare/{kind}.toml", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).expect("compare config");
+        let cfg = rsa_plugins::compare::CompareConfig::parse(&text, &[]).expect("parse");
+        let plan = cfg.plan(&reg, std::path::Path::new("/tmp/unused")).expect("plan");
+        assert_eq!(plan.runs.len(), 7 * 2, "{kind}: 7 algorithms x 2 seeds");
+        assert!(plan.runs.iter().all(|r| r.config.task.kind == kind && r.config.train.steps == 30_000));
+    }
+}
