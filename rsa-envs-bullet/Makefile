@@ -1,5 +1,5 @@
 # rsa-envs-bullet helpers; run from this directory (the workspace target dir is ../target).
-# `make valgrind` builds the short smoke binary and runs it under valgrind (about 3 s).
+# `make valgrind` builds the short smoke binary and runs it under valgrind (about 6 s).
 
 .PHONY: test valgrind bench
 
@@ -16,3 +16,6 @@ bench:
 	cargo run --release -p rsa-envs-bullet --example bench_env -- point-imaze-trap 200000 1
 	cargo run --release -p rsa-envs-bullet --example bench_env -- point-imaze 100000 5
 	cargo run --release -p rsa-envs-bullet --example bench_env -- point-imaze-trap 100000 5
+	cargo run --release -p rsa-envs-bullet --example bench_env -- ant-open 20000 5
+	cargo run --release -p rsa-envs-bullet --example bench_env -- ant-open 20000 5 2.0
+	cargo run --release -p rsa-envs-bullet --example bench_env -- ant-open-trap 20000 5 2.0
