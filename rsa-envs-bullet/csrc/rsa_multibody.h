@@ -49,7 +49,8 @@ enum rsa_actuation {
     RSA_ACT_NONE = 0,
     /** The command is a torque in N m, clamped to [-max_effort, max_effort]. */
     RSA_ACT_TORQUE = 1,
-    /** The command is a position target (rad) of a btMultiBodyJointMotor with gains kp, kd and
+    /** The command is a position target (rad) of a joint motor row with Bullet's motor law
+     *  (velocity target kp (target - q) / dt + (1 - kd) qdot) with gains kp, kd and
      *  at most max_effort N m (max impulse max_effort x dt per physics step). */
     RSA_ACT_POSITION = 2
 };
@@ -102,7 +103,8 @@ typedef struct rsa_link_desc {
     rsa_real parent_to_joint[3];
     /** Vector from the joint pivot to this link's centre of mass, in this link's frame. */
     rsa_real joint_to_com[3];
-    /** Non-zero: the joint angle is held in [lower, upper] (rad) by a btMultiBodyJointLimitConstraint. */
+    /** Non-zero: the joint angle is held in [lower, upper] (rad) by speculative limit rows (or, for
+     *  rotor joints, by the rotor). */
     int32_t has_limits;
     /** Lower joint limit in rad. */
     rsa_real lower;

@@ -50,7 +50,8 @@ pub enum Actuation {
         /// Torque bound in N m.
         max: Real,
     },
-    /// The joint command is a position target in rad, tracked by a btMultiBodyJointMotor.
+    /// The joint command is a position target in rad, tracked by a joint motor row with Bullet's
+    /// `btMultiBodyJointMotor` law: velocity target `kp (target - q) / dt + (1 - kd) qdot`.
     Position {
         /// Position gain of Bullet's motor constraint (an ERP-like factor, typically in (0, 1]).
         kp: Real,
@@ -68,7 +69,8 @@ pub enum Joint {
     Revolute {
         /// Hinge axis in the PARENT frame (any length > 0).
         axis: [Real; 3],
-        /// Joint limits `(lower, upper)` in rad, held by a btMultiBodyJointLimitConstraint.
+        /// Joint limits `(lower, upper)` in rad, held by speculative limit rows (torque and passive
+        /// joints with armature: by their rotor, see `armature`).
         limits: Option<(Real, Real)>,
         /// How the joint is driven.
         actuation: Actuation,
