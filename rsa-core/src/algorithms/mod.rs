@@ -2,6 +2,7 @@
 
 mod goal_policy;
 pub mod lnt;
+mod outbox;
 pub mod r3l;
 mod random_goals;
 pub mod rsa;

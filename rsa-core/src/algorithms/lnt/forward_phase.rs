@@ -33,7 +33,7 @@ impl Lnt {
         }
         self.cur.aborts += 1;
         // `Abort` reuses RSA's event: here `psi` carries Q_reset and `lambda3` carries q_min.
-        self.cur.pending.push(AgentEvent::Abort { psi: q, lambda3: self.cfg.q_min });
+        self.cur.out.push(AgentEvent::Abort { psi: q, lambda3: self.cfg.q_min });
         self.pi_f.end_rollout();
         self.cur.attempts = 0;
         self.switch(Phase::Reset, "abort");

@@ -14,9 +14,10 @@ pub use goal_schedule::{GoalSchedule, GoalSource};
 use serde::{Deserialize, Serialize};
 
 use super::GoalPolicy;
+use super::outbox::Outbox;
 use crate::{
-    ActMode, Agent, AgentEvent, Error, Feedback, GoalReward, Learner, Observation, Phase, ResetCause, Rng,
-    StepRecord, TaskInfo, from_bytes, l2, stream, to_bytes,
+    ActMode, Agent, Error, Feedback, GoalReward, Learner, Observation, Phase, ResetCause, Rng, StepRecord,
+    TaskInfo, from_bytes, l2, stream, to_bytes,
 };
 
 /// The manual-reset rule name LNT reports (`rule:lnt_reset_failed` in the counters).
@@ -46,9 +47,7 @@ struct Cursor {
     /// False once the reset learner said it has no critic (then nothing is ever aborted).
     q_supported: bool,
     aborts: u64,
-    pending: Vec<AgentEvent>,
-    phase_ended: bool,
-    request_reset: Option<String>,
+    out: Outbox,
 }
 
 /// The LNT agent (LNT-MG with a [`GoalSchedule::Buffer`]).
@@ -98,9 +97,7 @@ impl Lnt {
             attempts: 0,
             q_supported: true,
             aborts: 0,
-            pending: vec![],
-            phase_ended: false,
-            request_reset: None,
+            out: Outbox::default(),
         };
         Ok(Self {
             g_0: task.nominal_goal.clone(),
@@ -147,20 +144,11 @@ impl Lnt {
         self.cur.g_k = g.to_vec();
         self.cur.phase = Phase::Forward;
         self.cur.t = 0;
-        self.cur.pending.push(AgentEvent::GoalSelected {
-            iteration: self.cur.k,
-            goal: self.cur.g_k.clone(),
-            score: None,
-            how: how.into(),
-        });
+        self.cur.out.goal_selected(self.cur.k, &self.cur.g_k, None, how);
     }
 
     fn switch(&mut self, to: Phase, reason: &str) {
-        let from = self.cur.phase;
-        self.cur.pending.push(AgentEvent::PhaseSwitch { from, to, reason: reason.into() });
-        self.cur.phase = to;
-        self.cur.t = 0;
-        self.cur.phase_ended = true;
+        self.cur.out.switch(&mut self.cur.phase, &mut self.cur.t, to, reason);
     }
 }
 
@@ -192,12 +180,7 @@ impl Agent for Lnt {
             Phase::Reset => self.reset_step(&step)?,
             _ => self.forward_step(&step)?,
         };
-        Ok(Feedback {
-            phase_ended: std::mem::take(&mut self.cur.phase_ended),
-            request_reset: self.cur.request_reset.take(),
-            events: std::mem::take(&mut self.cur.pending),
-            stats,
-        })
+        Ok(self.cur.out.feedback(stats))
     }
 
     fn on_manual_reset(&mut self, _obs: &Observation, _cause: &ResetCause) -> Result<(), Error> {
@@ -205,7 +188,7 @@ impl Agent for Lnt {
         self.pi_f.end_rollout();
         self.pi_r.end_rollout();
         self.cur.attempts = 0;
-        self.cur.request_reset = None;
+        self.cur.out.cancel_reset();
         self.begin_forward();
         Ok(())
     }

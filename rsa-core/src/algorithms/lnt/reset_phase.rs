@@ -42,8 +42,7 @@ impl Lnt {
             self.cur.attempts += 1;
             if self.cur.attempts >= self.cfg.max_reset_attempts {
                 // The rule of the LNT paper: the reset policy failed N times, a human steps in.
-                self.cur.request_reset = Some(RESET_FAILED_RULE.into());
-                self.cur.phase_ended = true;
+                self.cur.out.request_reset(RESET_FAILED_RULE);
             } else {
                 self.switch(Phase::Reset, "reset_retry");
             }

@@ -20,8 +20,7 @@ impl R3l {
         self.cur.since_perturb += 1;
         self.cur.since_manual += 1;
         if self.cfg.manual_reset_every > 0 && self.cur.since_manual >= self.cfg.manual_reset_every {
-            self.cur.request_reset = Some(EPISODES_RULE.into());
-            self.cur.phase_ended = true;
+            self.cur.out.request_reset(EPISODES_RULE);
             return Ok(stats);
         }
         if self.cur.since_perturb >= self.cfg.forward_episodes_per_perturb {

@@ -13,9 +13,10 @@ use serde::{Deserialize, Serialize};
 
 use super::GoalPolicy;
 use super::lnt::GoalSource;
+use super::outbox::Outbox;
 use crate::{
-    ActMode, Agent, AgentEvent, Error, Explorer, Feedback, GoalReward, Learner, Observation, Phase,
-    ResetCause, Rng, StepRecord, TaskInfo, from_bytes, stream, to_bytes,
+    ActMode, Agent, Error, Explorer, Feedback, GoalReward, Learner, Observation, Phase, ResetCause, Rng,
+    StepRecord, TaskInfo, from_bytes, stream, to_bytes,
 };
 
 /// The manual-reset rule name R3L reports with `manual_reset_every`.
@@ -48,9 +49,7 @@ struct Cursor {
     since_perturb: u64,
     /// Forward episodes since the last manual reset.
     since_manual: u64,
-    pending: Vec<AgentEvent>,
-    phase_ended: bool,
-    request_reset: Option<String>,
+    out: Outbox,
 }
 
 /// The R3L agent (R3L-MG with a buffer goal schedule).
@@ -100,9 +99,7 @@ impl R3l {
             env_steps: 0,
             since_perturb: 0,
             since_manual: 0,
-            pending: vec![],
-            phase_ended: false,
-            request_reset: None,
+            out: Outbox::default(),
         };
         Ok(Self {
             no_goal: vec![0.0; task.spec.goal_dim],
@@ -134,20 +131,11 @@ impl R3l {
         self.cur.g_k = g.to_vec();
         self.cur.phase = Phase::Forward;
         self.cur.t = 0;
-        self.cur.pending.push(AgentEvent::GoalSelected {
-            iteration: self.cur.k,
-            goal: self.cur.g_k.clone(),
-            score: None,
-            how: how.into(),
-        });
+        self.cur.out.goal_selected(self.cur.k, &self.cur.g_k, None, how);
     }
 
     fn switch(&mut self, to: Phase, reason: &str) {
-        let from = self.cur.phase;
-        self.cur.pending.push(AgentEvent::PhaseSwitch { from, to, reason: reason.into() });
-        self.cur.phase = to;
-        self.cur.t = 0;
-        self.cur.phase_ended = true;
+        self.cur.out.switch(&mut self.cur.phase, &mut self.cur.t, to, reason);
     }
 
     /// Explorer training on visited states, in small batches.
@@ -187,12 +175,7 @@ impl Agent for R3l {
             _ => self.forward_step(&step)?,
         };
         stats.extend(&self.train_explorer(&step.next_obs.state)?);
-        Ok(Feedback {
-            phase_ended: std::mem::take(&mut self.cur.phase_ended),
-            request_reset: self.cur.request_reset.take(),
-            events: std::mem::take(&mut self.cur.pending),
-            stats,
-        })
+        Ok(self.cur.out.feedback(stats))
     }
 
     fn on_manual_reset(&mut self, _obs: &Observation, _cause: &ResetCause) -> Result<(), Error> {
@@ -200,7 +183,7 @@ impl Agent for R3l {
         self.pi_p.end_rollout();
         self.cur.since_manual = 0;
         self.cur.since_perturb = 0;
-        self.cur.request_reset = None;
+        self.cur.out.cancel_reset();
         self.begin_forward();
         Ok(())
     }

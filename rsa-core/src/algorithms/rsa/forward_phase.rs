@@ -46,7 +46,7 @@ impl Rsa {
             next_achieved: &obs.achieved_goal,
             done: true,
         });
-        self.cur.pending.push(AgentEvent::Abort { psi: psi[0], lambda3 });
+        self.cur.out.push(AgentEvent::Abort { psi: psi[0], lambda3 });
         self.end_forward(Outcome::Aborted, &obs.achieved_goal);
         self.switch(Phase::Reset, "abort");
         Ok(true)

@@ -26,9 +26,10 @@ pub use labels::LabelledPairs;
 use serde::{Deserialize, Serialize};
 
 use super::GoalPolicy;
+use super::outbox::Outbox;
 use crate::{
-    ActMode, Agent, AgentEvent, AgentProbe, Error, Explorer, Feedback, GoalReward, Learner, Observation,
-    Phase, ReachabilityEstimator, ReplayBuffer, ResetCause, Rng, StepRecord, SuccessorFeatures, TaskInfo,
+    ActMode, Agent, AgentProbe, Error, Explorer, Feedback, GoalReward, Learner, Observation, Phase,
+    ReachabilityEstimator, ReplayBuffer, ResetCause, Rng, StepRecord, SuccessorFeatures, TaskInfo,
     TransitionDims, from_bytes, stream, to_bytes,
 };
 
@@ -73,8 +74,7 @@ struct Cursor {
     psi_ref: Option<f32>,
     /// Ablation without SIE: the reset phase's drawn length.
     reset_len: u64,
-    pending: Vec<AgentEvent>,
-    phase_ended: bool,
+    out: Outbox,
     /// Model refits skipped after a numeric failure.
     numeric_failures: u64,
 }
@@ -138,8 +138,7 @@ impl Rsa {
             last: None,
             psi_ref: None,
             reset_len: cfg.t_reset,
-            pending: vec![],
-            phase_ended: false,
+            out: Outbox::default(),
             numeric_failures: 0,
         };
         Ok(Self {
@@ -197,20 +196,11 @@ impl Rsa {
         self.cur.phase = Phase::Reset;
         self.cur.t = 0;
         self.cur.reset_len = self.draw_reset_len();
-        self.cur.pending.push(AgentEvent::GoalSelected {
-            iteration: self.cur.k,
-            goal: self.cur.g_k.clone(),
-            score,
-            how: how.into(),
-        });
+        self.cur.out.goal_selected(self.cur.k, &self.cur.g_k, score, how);
     }
 
     fn switch(&mut self, to: Phase, reason: &str) {
-        let from = self.cur.phase;
-        self.cur.pending.push(AgentEvent::PhaseSwitch { from, to, reason: reason.into() });
-        self.cur.phase = to;
-        self.cur.t = 0;
-        self.cur.phase_ended = true;
+        self.cur.out.switch(&mut self.cur.phase, &mut self.cur.t, to, reason);
     }
 }
 
@@ -260,13 +250,7 @@ impl Agent for Rsa {
             _ => self.forward_step(&step)?,
         };
         stats.extend(&self.train_models()?);
-        let fb = Feedback {
-            phase_ended: std::mem::take(&mut self.cur.phase_ended),
-            request_reset: None,
-            events: std::mem::take(&mut self.cur.pending),
-            stats,
-        };
-        Ok(fb)
+        Ok(self.cur.out.feedback(stats))
     }
 
     fn on_manual_reset(&mut self, obs: &Observation, cause: &ResetCause) -> Result<(), Error> {

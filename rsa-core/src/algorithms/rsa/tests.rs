@@ -3,7 +3,7 @@
 use super::*;
 use crate::builtin::{CountExplorerConfig, UniformPolicyConfig};
 use crate::testing::{PointRoom, PointRoomConfig};
-use crate::{Checkpoint, DataRequest, Env, ModelError, PairBatch, SfBatch, Stats};
+use crate::{AgentEvent, Checkpoint, DataRequest, Env, ModelError, PairBatch, SfBatch, Stats};
 
 /// `I(s, g) = exp(-||s - g|| / scale)`: a fixed, known reachability.
 #[derive(Clone)]
@@ -97,7 +97,7 @@ fn drive(agent: &mut Rsa, env: &mut PointRoom, steps: usize) -> Vec<AgentEvent> 
             .observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i as u64 + 1 })
             .unwrap();
         events.extend(fb.events);
-        events.extend(std::mem::take(&mut agent.cur.pending));
+        events.extend(agent.cur.out.take_events());
         if env.is_irreversible() {
             env.manual_reset(&mut stream(i as u64, "r")).unwrap();
             agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
@@ -155,7 +155,7 @@ fn forward_phase_aborts_when_psi_falls_below_lambda3() {
     let mut unit = [0.0; 2];
     agent.act(&env.observe(), &mut unit).unwrap();
     assert_eq!(agent.phase(), Phase::Reset, "no abort in the psi = 0 region");
-    let events = std::mem::take(&mut agent.cur.pending);
+    let events = agent.cur.out.take_events();
     assert!(
         events
             .iter()
