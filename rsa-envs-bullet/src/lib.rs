@@ -10,8 +10,14 @@ mod ffi;
 
 pub use error::Error;
 pub use ffi::{BodyId, BodyState, PointParams, Real, SphereDesc, Status, World, real_to_f32};
+mod hand;
 mod maze;
 mod point_maze;
+
+pub use hand::{
+    Actuator, Fingertip, Frame, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandConfig, HandJoint,
+    HandModel, LinkShape, Quat, Vec3, fingertips, link_frames,
+};
 
 pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
 pub use point_maze::{
