@@ -9,4 +9,5 @@ pub use rsa_envs_bullet as envs;
 pub use rsa_models as models;
 pub use rsa_plugins as plugins;
 pub mod render;
+pub mod render_hand;
 pub mod viz;

@@ -15,8 +15,10 @@ mod maze;
 mod point_maze;
 
 pub use hand::{
-    Actuator, Fingertip, Frame, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandConfig, HandJoint,
-    HandModel, LinkShape, Quat, Vec3, fingertips, link_frames,
+    Actuator, Fingertip, Frame, GoalMode, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandConfig,
+    HandJoint, HandManipulateConfig, HandModel, HandReachConfig, HandScene, LinkShape,
+    MANIPULATE_INITIAL_POSE, Quat, REACH_INITIAL_POSE, SceneBox, SceneSegment, Vec3, cube_goal, fingertips,
+    link_frames, perturbed_pose, random_configuration, random_rotation, random_yaw,
 };
 
 pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
