@@ -2,7 +2,8 @@
 //!
 //! The point maze ([`PointMaze`], tasks `point-imaze` and `point-imaze-trap`) is built from a
 //! GR-style text map ([`MazeMap`] -> [`MazeLayout`]) into a Bullet [`World`]. All `unsafe` code lives
-//! in the private `ffi` module; everything else is safe Rust.
+//! in the private `ffi` module; everything else is safe Rust. The dexterous hand ([`HandReach`],
+//! [`HandManipulate`], tasks `hand-reach` and `hand-manipulate`) is a Featherstone multibody.
 
 mod error;
 #[allow(unsafe_code)]
@@ -19,10 +20,12 @@ mod maze;
 mod point_maze;
 
 pub use hand::{
-    Actuator, Fingertip, Frame, GoalMode, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandConfig,
-    HandJoint, HandManipulateConfig, HandModel, HandReachConfig, HandScene, LinkShape,
-    MANIPULATE_INITIAL_POSE, Quat, REACH_INITIAL_POSE, SceneBox, SceneSegment, Vec3, cube_goal, fingertips,
-    link_frames, perturbed_pose, random_configuration, random_rotation, random_yaw,
+    Actuator, Fingertip, Frame, GoalMode, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HAND_MANIPULATE,
+    HAND_MANIPULATE_STATE_DIM, HAND_REACH, HAND_REACH_STATE_DIM, HandConfig, HandDrive, HandJoint,
+    HandLimits, HandManipulate, HandManipulateConfig, HandManipulateFactory, HandModel, HandReach,
+    HandReachConfig, HandReachFactory, HandScene, LinkShape, MANIPULATE_INITIAL_POSE, Quat,
+    REACH_INITIAL_POSE, SceneBox, SceneSegment, Vec3, cube_goal, fingertips, link_frames, palm_face_lowest_z,
+    palm_frame, perturbed_pose, random_configuration, random_rotation, random_yaw,
 };
 
 pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};

@@ -21,3 +21,19 @@ fn point_imaze_trap_passes_check_env() {
             .unwrap_or_else(|e| panic!("frame_skip {k}: {e}"));
     }
 }
+
+#[test]
+fn hand_tasks_pass_check_env() {
+    use rsa_envs_bullet::{
+        GoalMode, HandManipulateConfig, HandManipulateFactory, HandReachConfig, HandReachFactory,
+    };
+    let f = HandReachFactory::new("hand-reach", HandReachConfig::default()).expect("reach");
+    check_env(&f, &EnvCheck { steps: 600, ..EnvCheck::default() })
+        .unwrap_or_else(|e| panic!("hand-reach: {e}"));
+    for mode in [GoalMode::RotateZ, GoalMode::RotateXyz, GoalMode::Full] {
+        let cfg = HandManipulateConfig { goal_mode: mode, ..HandManipulateConfig::default() };
+        let f = HandManipulateFactory::new("hand-manipulate", cfg).expect("manipulate");
+        check_env(&f, &EnvCheck { steps: 600, ..EnvCheck::default() })
+            .unwrap_or_else(|e| panic!("hand-manipulate {mode:?}: {e}"));
+    }
+}

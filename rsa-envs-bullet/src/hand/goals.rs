@@ -56,7 +56,7 @@ pub fn cube_goal(
     rng: &mut Rng,
 ) -> [f32; 7] {
     let (pos, rot) = match mode {
-        GoalMode::RotateZ => (rest, random_yaw(rng).mul(rest_rot)),
+        GoalMode::RotateZ => (rest, random_yaw(rng).compose(rest_rot)),
         GoalMode::RotateXyz => (rest, random_rotation(rng)),
         GoalMode::Full => {
             let mut p = rest;
@@ -66,7 +66,7 @@ pub fn cube_goal(
             (p, random_rotation(rng))
         }
     };
-    let [w, x, y, z] = rot.normalized().to_f32();
+    let [w, x, y, z] = rot.normalized().canonical().to_f32();
     [pos[0] as f32, pos[1] as f32, pos[2] as f32, w, x, y, z]
 }
 

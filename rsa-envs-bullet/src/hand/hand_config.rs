@@ -1,5 +1,6 @@
 //! [`HandConfig`]: geometry, masses, motors and physics rate of the dexterous hand (shared by both hand tasks).
 
+use super::{HandDrive, HandLimits};
 use crate::Error;
 use serde::{Deserialize, Serialize};
 
@@ -30,14 +31,34 @@ pub struct HandConfig {
     /// Mass of the shapeless links between two joints at one point (knuckles, thumb hub) in kg
     /// (default: 0.005).
     pub hub_mass: f32,
-    /// Position gain of the joint PD motors, Bullet's `btMultiBodyJointMotor` kp: the fraction of
-    /// the position error corrected per physics step (default: 0.1).
-    pub motor_kp: f32,
-    /// Velocity gain of the joint PD motors (Bullet kd, default: 1.0).
-    pub motor_kd: f32,
-    /// Largest torque of a finger motor in N m (default: 1.0).
+    /// How targets drive the joints: `pd_torque` (default) or `bullet_motor`.
+    pub drive: HandDrive,
+    /// How joint ranges are held: `penalty` (default) or `constraint`.
+    pub limits: HandLimits,
+    /// `pd_torque`: finger position gain in N m/rad (default: 5.0).
+    pub finger_kp: f32,
+    /// `pd_torque`: finger damping in N m s/rad (default: 0.15, near critical with the armature).
+    pub finger_kd: f32,
+    /// `pd_torque`: wrist position gain in N m/rad (default: 100.0; the wrist carries the hand).
+    pub wrist_kp: f32,
+    /// `pd_torque`: wrist damping in N m s/rad (default: 2.0).
+    pub wrist_kd: f32,
+    /// Rotor inertia added about every finger joint axis in kg m^2 (MuJoCo's `armature`; default: 0.001).
+    pub finger_armature: f32,
+    /// Rotor inertia added about the wrist joint axes in kg m^2 (default: 0.02).
+    pub wrist_armature: f32,
+    /// `bullet_motor`: Bullet's motor kp, the fraction of the position error corrected per physics
+    /// step (default: 0.04).
+    pub bullet_motor_kp: f32,
+    /// `bullet_motor`: Bullet's motor kd (default: 1.0).
+    pub bullet_motor_kd: f32,
+    /// `penalty` limits: stiffness beyond a joint's range in N m/rad (default: 100.0).
+    pub limit_stiffness: f32,
+    /// `penalty` limits: damping beyond a joint's range in N m s/rad (default: 0.1).
+    pub limit_damping: f32,
+    /// Largest torque of a finger joint in N m (default: 1.0).
     pub finger_max_torque: f32,
-    /// Largest torque of a wrist motor in N m (default: 10.0).
+    /// Largest torque of a wrist joint in N m (default: 10.0).
     pub wrist_max_torque: f32,
     /// Target of a distal joint J0 per radian of its actuator's J1 target (the coupling of GR's
     /// tendons; default: 1.0, J0 follows J1).
@@ -51,7 +72,7 @@ pub struct HandConfig {
     /// Gravity in m/s^2, pointing down -z (default: 9.81).
     pub gravity: f32,
     /// Bound of every joint speed in rad/s in the state box; a speed beyond 10 x this is a blow-up
-    /// (default: 30).
+    /// (default: 60).
     pub joint_speed_bound: f32,
 }
 
@@ -68,8 +89,18 @@ impl Default for HandConfig {
             palm_half_extents: [0.033, 0.011, 0.042],
             density: 1000.0,
             hub_mass: 0.005,
-            motor_kp: 0.1,
-            motor_kd: 1.0,
+            drive: HandDrive::PdTorque,
+            limits: HandLimits::Penalty,
+            finger_kp: 5.0,
+            finger_kd: 0.15,
+            wrist_kp: 100.0,
+            wrist_kd: 2.0,
+            finger_armature: 0.001,
+            wrist_armature: 0.02,
+            bullet_motor_kp: 0.04,
+            bullet_motor_kd: 1.0,
+            limit_stiffness: 100.0,
+            limit_damping: 0.1,
             finger_max_torque: 1.0,
             wrist_max_torque: 10.0,
             distal_coupling: 1.0,
@@ -77,7 +108,7 @@ impl Default for HandConfig {
             dt: 0.002,
             substeps: 20,
             gravity: 9.81,
-            joint_speed_bound: 30.0,
+            joint_speed_bound: 60.0,
         }
     }
 }
@@ -130,10 +161,39 @@ impl HandConfig {
                 return Err(field_err(field, v, "must be a finite number > 0".into()));
             }
         }
-        in_range("hand.motor_kp", self.motor_kp, 0.0, 1.0, "a fraction in [0, 1]")?;
-        in_range("hand.motor_kd", self.motor_kd, 0.0, 10.0, "in [0, 10]")?;
+        in_range("hand.bullet_motor_kp", self.bullet_motor_kp, 0.0, 1.0, "a fraction in [0, 1]")?;
+        in_range("hand.bullet_motor_kd", self.bullet_motor_kd, 0.0, 10.0, "in [0, 10]")?;
+        let gains = [
+            ("hand.finger_kp", self.finger_kp),
+            ("hand.finger_kd", self.finger_kd),
+            ("hand.wrist_kp", self.wrist_kp),
+            ("hand.wrist_kd", self.wrist_kd),
+            ("hand.finger_armature", self.finger_armature),
+            ("hand.wrist_armature", self.wrist_armature),
+            ("hand.limit_stiffness", self.limit_stiffness),
+            ("hand.limit_damping", self.limit_damping),
+        ];
+        for (field, v) in gains {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(field_err(field, v, "must be a finite number >= 0".into()));
+            }
+        }
+        if self.drive == HandDrive::PdTorque && self.finger_armature.min(self.wrist_armature) <= 0.0 {
+            return Err(field_err(
+                "hand.finger_armature",
+                self.finger_armature.min(self.wrist_armature),
+                "`hand.finger_armature` and `hand.wrist_armature` must be > 0 with `hand.drive = \"pd_torque\"` (the explicit PD is unstable on the bare finger inertias)".into(),
+            ));
+        }
         in_range("hand.distal_coupling", self.distal_coupling, 0.0, 2.0, "in [0, 2]")?;
         in_range("hand.friction", self.friction, 0.0, 10.0, "in [0, 10]")?;
+        if self.drive == HandDrive::BulletMotor && self.limits == HandLimits::Penalty {
+            return Err(field_err(
+                "hand.limits",
+                "\"penalty\"",
+                "must be \"constraint\" with `hand.drive = \"bullet_motor\"` (the motors take targets, not the penalty torques)".into(),
+            ));
+        }
         if self.dt > 0.02 {
             return Err(field_err(
                 "hand.dt",

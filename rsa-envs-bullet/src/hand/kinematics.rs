@@ -30,7 +30,7 @@ pub fn link_frames(model: &HandModel, base: Frame, q: &[f64]) -> Vec<Frame> {
         let parent = j.parent.map_or(base, |p| frames[p]);
         frames.push(Frame {
             pos: parent.point(j.origin),
-            rot: parent.rot.mul(j.frame).mul(Quat::from_axis_angle(j.axis, angle)).normalized(),
+            rot: parent.rot.compose(j.frame).compose(Quat::from_axis_angle(j.axis, angle)).normalized(),
         });
     }
     frames

@@ -19,10 +19,12 @@ pub struct HandManipulateConfig {
     pub cube_size: f32,
     /// Mass of the cube in kg (default: 0.1).
     pub cube_mass: f32,
-    /// Friction coefficient of the cube; contacts use the product with the hand's (default: 0.6).
+    /// Friction coefficient of the cube; contacts use the product with the hand's 1.0, so the cube
+    /// slides off a palm tilted beyond atan(0.4) = 22 degrees (default: 0.4).
     pub cube_friction: f32,
     /// Rest position of the cube's centre on the palm, as (x, z) in the palm frame (x across the
-    /// palm towards the thumb, z from the wrist towards the fingers) in metres (default: [-0.004, 0.045]).
+    /// palm towards the thumb, z from the wrist towards the fingers) in metres (default: [-0.014, 0.045]: towards the little finger, so that even a cube turned
+    /// by 45 degrees clears the thumb).
     pub cube_palm_position: [f32; 2],
     /// Success: position within this many metres, judged in `full` mode only (default: 0.01, GR).
     pub position_eps: f32,
@@ -37,7 +39,7 @@ pub struct HandManipulateConfig {
     /// rho_0: each joint of the nominal pose perturbed uniformly by up to this many radians (default: 0.02).
     pub initial_noise: f32,
     /// rho_0: the cube's rest position perturbed uniformly by up to this many metres along the palm
-    /// (default: 0.004); its yaw is uniform in [-pi, pi].
+    /// (default: 0.003); its yaw is uniform in [-pi, pi].
     pub cube_position_noise: f32,
     /// Dropped (irreversible): the cube's centre is more than this far below the lowest corner of
     /// the palm's face, in metres (default: 0.05, one cube size).
@@ -50,7 +52,7 @@ pub struct HandManipulateConfig {
     pub min_episode_separation: f32,
     /// Bound of the cube's linear speed in m/s in the state box (default: 5).
     pub cube_speed_bound: f32,
-    /// Bound of the cube's angular speed in rad/s in the state box (default: 60).
+    /// Bound of the cube's angular speed in rad/s in the state box (default: 100).
     pub cube_spin_bound: f32,
 }
 
@@ -71,19 +73,19 @@ impl Default for HandManipulateConfig {
             goal_mode: GoalMode::RotateZ,
             cube_size: 0.05,
             cube_mass: 0.1,
-            cube_friction: 0.6,
-            cube_palm_position: [-0.004, 0.045],
+            cube_friction: 0.4,
+            cube_palm_position: [-0.014, 0.045],
             position_eps: 0.01,
             rotation_eps: 0.1,
             target_position_range: [[-0.01, 0.01], [-0.02, 0.02], [0.0, 0.02]],
             initial_pose: MANIPULATE_INITIAL_POSE,
             initial_noise: 0.02,
-            cube_position_noise: 0.004,
+            cube_position_noise: 0.003,
             drop_depth: 0.05,
             floor_depth: 0.35,
             min_episode_separation: 0.2,
             cube_speed_bound: 5.0,
-            cube_spin_bound: 60.0,
+            cube_spin_bound: 100.0,
         }
     }
 }

@@ -22,7 +22,7 @@ impl Quat {
     }
 
     /// The Hamilton product `self * o` (apply `o` first, then `self`).
-    pub fn mul(self, o: Quat) -> Quat {
+    pub fn compose(self, o: Quat) -> Quat {
         let [w1, x1, y1, z1] = self.0;
         let [w2, x2, y2, z2] = o.0;
         Quat([
@@ -54,6 +54,11 @@ impl Quat {
             return Quat::IDENTITY;
         }
         Quat(self.0.map(|v| v / n))
+    }
+
+    /// The same rotation with `w >= 0` (q and -q are one rotation; observations use this sign).
+    pub fn canonical(self) -> Quat {
+        if self.0[0] < 0.0 { Quat(self.0.map(|v| -v)) } else { self }
     }
 
     /// Rotation angle in radians between `self` and `o`, in `[0, pi]`.
@@ -103,7 +108,7 @@ mod tests {
         let v = qz.rotate([1.0, 0.0, 0.0]);
         assert!(norm(sub(v, [0.0, 1.0, 0.0])) < 1e-12, "{v:?}");
         let qx = Quat::from_axis_angle([1.0, 0.0, 0.0], 0.3);
-        let back = qx.conj().rotate(qx.mul(qz).rotate([0.2, -0.5, 0.7]));
+        let back = qx.conj().rotate(qx.compose(qz).rotate([0.2, -0.5, 0.7]));
         assert!(norm(sub(back, qz.rotate([0.2, -0.5, 0.7]))) < 1e-12);
         assert!((qz.angle_to(Quat::IDENTITY) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     }

@@ -1,0 +1,208 @@
+//! Physics behaviour of the hand tasks: forward kinematics, PD motors, reachable goals, the cube
+//! resting on and dropping off the palm, determinism and blow-up handling.
+
+use rsa_core::{Env, EnvError, EnvFactory};
+use rsa_envs_bullet::{
+    Frame, HAND_JOINTS, HandManipulate, HandManipulateConfig, HandManipulateFactory, HandReachConfig,
+    HandReachFactory, MANIPULATE_INITIAL_POSE, Quat, fingertips, random_configuration,
+};
+
+fn reach() -> HandReachFactory {
+    HandReachFactory::new("hand-reach", HandReachConfig::default()).expect("factory")
+}
+
+fn manipulate() -> HandManipulateFactory {
+    HandManipulateFactory::new("hand-manipulate", HandManipulateConfig::default()).expect("factory")
+}
+
+fn upright() -> Frame {
+    Frame { pos: [0.0; 3], rot: Quat::IDENTITY }
+}
+
+fn l2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+}
+
+#[test]
+fn fingertip_sites_agree_with_forward_kinematics_of_the_joint_angles() {
+    let f = reach();
+    let mut env = f.make_reach().expect("env");
+    let mut rng = rsa_core::stream(1, "fk");
+    let mut worst: f64 = 0.0;
+    for _ in 0..20 {
+        // A random configuration set directly, then one reached by the motors.
+        let q = random_configuration(f.model(), &mut rng);
+        let mut s = vec![0.0f32; 63];
+        for (k, v) in q.iter().enumerate() {
+            s[k] = *v as f32;
+        }
+        env.set_state(&s).expect("set");
+        let q_f32: Vec<f64> = s[..24].iter().map(|&v| f64::from(v)).collect();
+        worst = worst.max(l2(&env.fingertips(), &fingertips(f.model(), upright(), &q_f32)));
+        let a = f.model().action_for(&random_configuration(f.model(), &mut rng));
+        for _ in 0..5 {
+            env.step(&a).expect("step");
+        }
+        worst = worst.max(l2(&env.fingertips(), &fingertips(f.model(), upright(), &env.joint_angles())));
+    }
+    assert!(worst < 1e-5, "Bullet's sites are {worst} m from the Rust forward kinematics");
+}
+
+#[test]
+fn pd_motors_bring_every_joint_to_its_target() {
+    let f = reach();
+    let mut env = f.make_reach().expect("env");
+    let mut rng = rsa_core::stream(2, "pd");
+    for _ in 0..10 {
+        let q = random_configuration(f.model(), &mut rng);
+        let a = f.model().action_for(&q);
+        for _ in 0..40 {
+            env.step(&a).expect("step");
+        }
+        let got = env.joint_angles();
+        let o = env.observe();
+        for (k, j) in f.model().joints.iter().enumerate() {
+            assert!((got[k] - q[k]).abs() < 0.01, "{}: {} for target {}", j.name, got[k], q[k]);
+            assert!(o.state[24 + k].abs() < 0.01, "{} still moves at {} rad/s", j.name, o.state[24 + k]);
+        }
+    }
+}
+
+#[test]
+fn commanding_a_goals_configuration_reaches_it_within_eps() {
+    let f = reach();
+    let mut env = f.make_reach().expect("env");
+    let spec = f.spec().clone();
+    let mut rng = rsa_core::stream(3, "goals");
+    let mut reset_rng = rsa_core::stream(3, "resets");
+    let mut worst: f64 = 0.0;
+    for _ in 0..20 {
+        env.manual_reset(&mut reset_rng).expect("reset");
+        let q = random_configuration(f.model(), &mut rng);
+        let goal: Vec<f32> = fingertips(f.model(), upright(), &q).iter().map(|&v| v as f32).collect();
+        let a = f.model().action_for(&q);
+        for _ in 0..40 {
+            env.step(&a).expect("step");
+        }
+        let o = env.observe();
+        let d = spec.success.distance(&o.achieved_goal, &goal);
+        worst = worst.max(f64::from(d));
+        assert!(spec.success.is_success(&o.achieved_goal, &goal), "missed by {d} m (eps 0.01)");
+    }
+    assert!(worst < 0.005, "worst miss {worst} m");
+    // About 10% of the goals are the initial pose's fingertips.
+    let nominal: Vec<f32> = env.nominal_start()[48..].to_vec();
+    let n = (0..1000).filter(|_| env.sample_goal(&mut rng) == nominal).count();
+    assert!((60..=140).contains(&n), "{n} of 1000 goals are the initial pose");
+}
+
+fn idle(f: &HandManipulateFactory) -> Vec<f32> {
+    f.model().action_for(&MANIPULATE_INITIAL_POSE.map(f64::from))
+}
+
+#[test]
+fn the_cube_rests_on_the_idle_palm_for_1000_steps() {
+    let f = manipulate();
+    let mut env = f.make_manipulate().expect("env");
+    let a = idle(&f);
+    let (p0, r0) = env.cube();
+    for t in 0..1000 {
+        env.step(&a).expect("step");
+        assert!(!env.is_irreversible(), "dropped at step {t}");
+    }
+    let (p, r) = env.cube();
+    let moved = l2(&p, &p0);
+    assert!(moved < 0.005, "the cube crept {moved} m");
+    assert!(r.angle_to(r0) < 0.05, "the cube turned {} rad", r.angle_to(r0));
+    assert!((p[2] - env.palm_face_z() - 0.025).abs() < 0.002, "resting on the palm: z {}", p[2]);
+    // From rho_0 too (noisy pose, shifted and turned cube).
+    let mut rng = rsa_core::stream(4, "rest");
+    for _ in 0..5 {
+        env.manual_reset(&mut rng).expect("reset");
+        for _ in 0..200 {
+            env.step(&a).expect("step");
+        }
+        assert!(!env.is_irreversible());
+    }
+}
+
+fn tilt(f: &HandManipulateFactory, env: &mut HandManipulate, joint: usize, unit: f32) -> usize {
+    let mut a = idle(f);
+    a[joint] = unit;
+    (1..=200)
+        .find(|_| {
+            env.step(&a).expect("step");
+            env.is_irreversible()
+        })
+        .unwrap_or(usize::MAX)
+}
+
+#[test]
+fn tilting_the_hand_drops_the_cube_for_good() {
+    let f = manipulate();
+    let mut rng = rsa_core::stream(5, "drop");
+    // WRJ0 fully back (40 degrees) and forward (28); WRJ1 turns the upturned palm about the
+    // vertical and cannot tilt it.
+    for (joint, unit) in [(1usize, -1.0f32), (1, 1.0)] {
+        let mut env = f.make_manipulate().expect("env");
+        let t = tilt(&f, &mut env, joint, unit);
+        assert!(t < 200, "tilting actuator {joint} to {unit} did not drop the cube");
+        let (p, _) = env.cube();
+        // Absorbing: random actions, then every finger flexed and the palm levelled, never bring it back.
+        for _ in 0..300 {
+            let a: Vec<f32> = (0..20).map(|_| rsa_core::uniform(&mut rng, -1.0, 1.0)).collect();
+            env.step(&a).expect("step");
+            assert!(env.is_irreversible(), "left the dropped state");
+        }
+        let mut scoop = vec![1.0f32; 20];
+        scoop[0] = idle(&f)[0];
+        scoop[1] = idle(&f)[1];
+        for _ in 0..200 {
+            env.step(&scoop).expect("step");
+            assert!(env.is_irreversible(), "left the dropped state");
+        }
+        let (q, _) = env.cube();
+        assert!(q[2] < env.palm_face_z() - 0.2, "the cube lies on the floor (z {}, was {})", q[2], p[2]);
+    }
+}
+
+#[test]
+fn same_state_and_actions_give_the_same_future_whatever_the_history() {
+    let f = manipulate();
+    let mut a = f.make_manipulate().expect("a");
+    let mut b = f.make_manipulate().expect("b");
+    let mut rng = rsa_core::stream(6, "hist");
+    for _ in 0..50 {
+        let u: Vec<f32> = (0..20).map(|_| rsa_core::uniform(&mut rng, -0.3, 0.3)).collect();
+        b.step(&u).expect("history");
+    }
+    let s0 = a.sample_initial_state(&mut rng);
+    a.set_state(&s0).expect("a");
+    b.set_state(&s0).expect("b");
+    for _ in 0..100 {
+        let u: Vec<f32> = (0..20).map(|_| rsa_core::uniform(&mut rng, -1.0, 1.0)).collect();
+        let (ra, rb) = (a.step(&u), b.step(&u));
+        assert_eq!(ra.is_ok(), rb.is_ok());
+        let bits = |e: &HandManipulate| e.observe().state.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a), bits(&b));
+    }
+}
+
+#[test]
+fn a_blow_up_is_an_error_remembered_until_a_reset() {
+    let f = manipulate();
+    let mut env = f.make_manipulate().expect("env");
+    let mut s = env.nominal_start();
+    s[48 + 2] = 1e3; // the cube shot up at 1 km/s
+    env.set_state(&s).expect("set");
+    let e = env.step(&[0.0; 20]).unwrap_err();
+    assert!(matches!(e, EnvError::PhysicsBlowUp { .. }), "{e}");
+    assert!(matches!(env.step(&[0.0; 20]), Err(EnvError::PhysicsBlowUp { .. })));
+    env.manual_reset(&mut rsa_core::stream(7, "r")).expect("reset");
+    env.step(&[0.0; 20]).expect("steps again");
+    assert!(matches!(env.step(&[f32::NAN; 20]), Err(EnvError::NonFiniteAction { index: 0, .. })));
+    let bad = HandManipulateConfig { cube_size: 0.5, ..HandManipulateConfig::default() };
+    let e = HandManipulateFactory::new("hand-manipulate", bad).unwrap_err().to_string();
+    assert!(e.contains("cube_size"), "{e}");
+    let _ = HAND_JOINTS;
+}
