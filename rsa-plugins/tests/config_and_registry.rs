@@ -190,3 +190,23 @@ fn custom_explorer_is_built_from_toml_and_called() {
     assert_eq!(seen_weight.load(Ordering::Relaxed), 25, "params reached the constructor");
     assert!(calls.load(Ordering::Relaxed) > 0, "the explorer was never called");
 }
+
+#[test]
+fn hand_tasks_are_built_from_toml_with_nested_hand_fields() {
+    let text = SMALL.replacen("[task]\nkind = \"toy-room\"", "[task]\nkind = \"hand-manipulate\"\ngoal_mode = \"full\"\n[task.hand]\nsubsteps = 10", 1);
+    assert_ne!(text, SMALL, "the SMALL config names its task as expected");
+    let cfg = load(&text, &[]).unwrap();
+    let reg = Registry::with_builtins();
+    let f = reg.build_task(&cfg.task).unwrap();
+    let spec = f.spec();
+    assert_eq!((spec.state_dim, spec.goal_dim, spec.action_dim), (61, 7, 20));
+    assert_eq!(spec.success, rsa_core::SuccessCriterion::Pose { pos_eps: Some(0.01), rot_eps: 0.1 });
+    let hand = cfg.task.params["hand"].as_table().unwrap();
+    assert_eq!(hand["substeps"].as_integer(), Some(10));
+    let err = load(&text.replace("substeps = 10", "substep = 10"), &[]).unwrap_err().to_string();
+    assert!(err.contains("substep"), "{err}");
+    let reach = load(&SMALL.replacen("kind = \"toy-room\"", "kind = \"hand-reach\"", 1), &[]).unwrap();
+    let f = reg.build_task(&reach.task).unwrap();
+    assert_eq!((f.spec().state_dim, f.spec().goal_dim), (63, 15));
+    assert!(!f.spec().has_irreversible_states);
+}
