@@ -1,8 +1,11 @@
 //! `rsa bench env`: env steps per second with random actions beside the bare Bullet step rate.
 
-use crate::{PointMazeConfig, PointMazeFactory, Real};
+use crate::{
+    HandManipulateConfig, HandManipulateFactory, HandReachConfig, HandReachFactory, PointMazeConfig,
+    PointMazeFactory, Real,
+};
 use rand::RngExt;
-use rsa_core::{EnvError, EnvFactory};
+use rsa_core::{Env, EnvError, EnvFactory};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -53,6 +56,10 @@ pub struct EnvBenchReport {
     pub manual_resets: u64,
     /// Microseconds per `manual_reset` (a world rebuild), timed over 1000 resets.
     pub reset_us: f64,
+    /// The Gymnasium-Robotics peer task compared with (../shared/PEERS.md).
+    pub peer: &'static str,
+    /// The peer's env steps/s on this machine kind.
+    pub peer_steps_per_sec: f64,
 }
 
 /// Measures task `name` built from `cfg`: `opts.repeats` timed runs of `opts.steps` random-action
@@ -64,6 +71,68 @@ pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Resu
         None => cfg.clone(),
     };
     let factory = PointMazeFactory::new(name, cfg.clone())?;
+    let scene = Scene { name, dt: cfg.dt, frame_skip: cfg.frame_skip, peer: PEER_POINT_MAZE };
+    run(&scene, opts, &factory, |rep| {
+        factory.make_maze()?.bench_bare(opts.steps, opts.seed.wrapping_add(rep))
+    })
+}
+
+/// [`bench_env`] for HandReach (`opts.frame_skip` overrides `hand.substeps`); the bare loop is
+/// the hand multibody stepped in C++ with random joint targets.
+pub fn bench_hand_reach(
+    name: &str,
+    cfg: &HandReachConfig,
+    opts: &BenchOptions,
+) -> Result<EnvBenchReport, EnvError> {
+    let mut cfg = cfg.clone();
+    if let Some(k) = opts.frame_skip {
+        cfg.hand.substeps = k;
+    }
+    let factory = HandReachFactory::new(name, cfg.clone())?;
+    let scene = Scene { name, dt: cfg.hand.dt, frame_skip: cfg.hand.substeps, peer: PEER_HAND_REACH };
+    run(&scene, opts, &factory, |rep| {
+        factory.make_reach()?.bench_bare(opts.steps, opts.seed.wrapping_add(rep))
+    })
+}
+
+/// [`bench_env`] for HandManipulate (`opts.frame_skip` overrides `hand.substeps`); the bare loop
+/// steps the same scene (hand, cube, floor) in C++ with random joint targets.
+pub fn bench_hand_manipulate(
+    name: &str,
+    cfg: &HandManipulateConfig,
+    opts: &BenchOptions,
+) -> Result<EnvBenchReport, EnvError> {
+    let mut cfg = cfg.clone();
+    if let Some(k) = opts.frame_skip {
+        cfg.hand.substeps = k;
+    }
+    let factory = HandManipulateFactory::new(name, cfg.clone())?;
+    let scene = Scene { name, dt: cfg.hand.dt, frame_skip: cfg.hand.substeps, peer: PEER_HAND_MANIPULATE };
+    run(&scene, opts, &factory, |rep| {
+        factory.make_manipulate()?.bench_bare(opts.steps, opts.seed.wrapping_add(rep))
+    })
+}
+
+/// A Gymnasium-Robotics peer: task id and env steps/s on this machine kind (../shared/PEERS.md).
+type Peer = (&'static str, f64);
+
+const PEER_POINT_MAZE: Peer = ("PointMaze_UMaze-v3", GR_POINT_MAZE_STEPS_PER_SEC);
+const PEER_HAND_REACH: Peer = ("HandReach-v3", 1_304.0);
+const PEER_HAND_MANIPULATE: Peer = ("HandManipulateBlock-v1", 845.0);
+
+struct Scene<'a> {
+    name: &'a str,
+    dt: f32,
+    frame_skip: u32,
+    peer: Peer,
+}
+
+fn run(
+    scene: &Scene<'_>,
+    opts: &BenchOptions,
+    factory: &dyn EnvFactory,
+    mut bare: impl FnMut(u64) -> Result<f64, EnvError>,
+) -> Result<EnvBenchReport, EnvError> {
     let repeats = opts.repeats.max(1);
     let mut env_secs = Vec::with_capacity(repeats);
     let mut bare_secs = Vec::with_capacity(repeats);
@@ -71,37 +140,33 @@ pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Resu
     for rep in 0..repeats {
         let mut env = factory.make(opts.seed)?;
         let mut rng = rsa_core::stream(opts.seed.wrapping_add(rep as u64), "bench-env");
-        let mut action = [0.0f32; 2];
+        let mut action = vec![0.0f32; factory.spec().action_dim];
         let t0 = Instant::now();
         for _ in 0..opts.steps {
-            action[0] = rng.random_range(-1.0..=1.0);
-            action[1] = rng.random_range(-1.0..=1.0);
-            env.step(&action)?;
-            if env.is_irreversible() {
+            for a in action.iter_mut() {
+                *a = rng.random_range(-1.0..=1.0);
+            }
+            let stepped = env.step(&action);
+            // A blow-up is recovered as the supervisor does: a counted manual reset.
+            if matches!(stepped, Err(EnvError::PhysicsBlowUp { .. })) || env.is_irreversible() {
                 env.manual_reset(&mut rng)?;
                 manual_resets += 1;
+            } else {
+                stepped?;
             }
         }
         env_secs.push(t0.elapsed().as_secs_f64());
-
-        let mut maze = factory.make_maze()?;
-        bare_secs.push(maze.bench_bare(opts.steps, opts.seed.wrapping_add(rep as u64))?);
+        bare_secs.push(bare(rep as u64)?);
     }
-    let mut env = factory.make(opts.seed)?;
-    let mut rng = rsa_core::stream(opts.seed, "bench-reset");
-    let t0 = Instant::now();
-    for _ in 0..RESETS_TIMED {
-        env.manual_reset(&mut rng)?;
-    }
-    let reset_us = 1e6 * t0.elapsed().as_secs_f64() / RESETS_TIMED as f64;
+    let reset_us = time_resets(factory.make(opts.seed)?.as_mut(), opts.seed);
     let env_s = median(&mut env_secs);
     let bare_s = median(&mut bare_secs);
     let n = opts.steps.max(1) as f64;
     Ok(EnvBenchReport {
-        task: name.to_string(),
+        task: scene.name.to_string(),
         steps: opts.steps,
-        frame_skip: cfg.frame_skip,
-        dt: cfg.dt,
+        frame_skip: scene.frame_skip,
+        dt: scene.dt,
         precision: if std::mem::size_of::<Real>() == 8 { "f64" } else { "f32" },
         env_steps_per_sec: n / env_s,
         env_us_per_step: 1e6 * env_s / n,
@@ -110,7 +175,21 @@ pub fn bench_env(name: &str, cfg: &PointMazeConfig, opts: &BenchOptions) -> Resu
         overhead_pct: 100.0 * (env_s / bare_s - 1.0),
         manual_resets,
         reset_us,
+        peer: scene.peer.0,
+        peer_steps_per_sec: scene.peer.1,
     })
+}
+
+fn time_resets(env: &mut dyn Env, seed: u64) -> f64 {
+    let mut rng = rsa_core::stream(seed, "bench-reset");
+    let t0 = Instant::now();
+    let mut done = 0u32;
+    for _ in 0..RESETS_TIMED {
+        if env.manual_reset(&mut rng).is_ok() {
+            done += 1;
+        }
+    }
+    1e6 * t0.elapsed().as_secs_f64() / f64::from(done.max(1))
 }
 
 /// Manual resets timed for [`EnvBenchReport::reset_us`].
@@ -134,11 +213,12 @@ impl std::fmt::Display for EnvBenchReport {
         )?;
         writeln!(
             f,
-            "  env   {:>12.0} steps/s  {:>7.2} us/step  ({:.1}x GR PointMaze's {:.0} steps/s)",
+            "  env   {:>12.0} steps/s  {:>7.2} us/step  ({:.1}x GR {}'s {:.0} steps/s)",
             self.env_steps_per_sec,
             self.env_us_per_step,
-            self.env_steps_per_sec / GR_POINT_MAZE_STEPS_PER_SEC,
-            GR_POINT_MAZE_STEPS_PER_SEC
+            self.env_steps_per_sec / self.peer_steps_per_sec,
+            self.peer,
+            self.peer_steps_per_sec
         )?;
         write!(
             f,
@@ -167,5 +247,17 @@ mod tests {
         assert!((r.overhead_pct - 100.0 * (r.env_us_per_step / r.bare_us_per_step - 1.0)).abs() < 1e-6);
         let text = r.to_string();
         assert!(text.contains("point-imaze-trap") && text.contains("bare"), "{text}");
+    }
+
+    #[test]
+    fn hand_benches_report_their_peer_and_substeps() {
+        let opts = BenchOptions { steps: 50, frame_skip: Some(4), repeats: 1, seed: 1 };
+        let r = bench_hand_reach("hand-reach", &HandReachConfig::default(), &opts).expect("reach");
+        assert_eq!((r.frame_skip, r.peer, r.dt), (4, "HandReach-v3", 0.002));
+        assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0 && r.reset_us > 0.0);
+        let r = bench_hand_manipulate("hand-manipulate", &HandManipulateConfig::default(), &opts)
+            .expect("manipulate");
+        assert_eq!(r.peer, "HandManipulateBlock-v1");
+        assert!(r.to_string().contains("HandManipulateBlock-v1"));
     }
 }

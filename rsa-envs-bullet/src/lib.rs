@@ -35,4 +35,7 @@ pub use point_maze::{
 };
 mod bench;
 
-pub use bench::{BenchOptions, EnvBenchReport, GR_POINT_MAZE_STEPS_PER_SEC, bench_env};
+pub use bench::{
+    BenchOptions, EnvBenchReport, GR_POINT_MAZE_STEPS_PER_SEC, bench_env, bench_hand_manipulate,
+    bench_hand_reach,
+};

@@ -193,7 +193,11 @@ fn custom_explorer_is_built_from_toml_and_called() {
 
 #[test]
 fn hand_tasks_are_built_from_toml_with_nested_hand_fields() {
-    let text = SMALL.replacen("[task]\nkind = \"toy-room\"", "[task]\nkind = \"hand-manipulate\"\ngoal_mode = \"full\"\n[task.hand]\nsubsteps = 10", 1);
+    let text = SMALL.replacen(
+        "[task]\nkind = \"toy-room\"",
+        "[task]\nkind = \"hand-manipulate\"\ngoal_mode = \"full\"\n[task.hand]\nsubsteps = 10",
+        1,
+    );
     assert_ne!(text, SMALL, "the SMALL config names its task as expected");
     let cfg = load(&text, &[]).unwrap();
     let reg = Registry::with_builtins();

@@ -1,7 +1,10 @@
 //! `rsa bench`: env, linear-model and learner throughput, as text or JSON.
 
 use clap::{Args, Subcommand};
-use rsa::envs::{BenchOptions, bench_env};
+use rsa::envs::{
+    BenchOptions, HAND_MANIPULATE, HAND_REACH, HandManipulateConfig, HandReachConfig, bench_env,
+    bench_hand_manipulate, bench_hand_reach,
+};
 use rsa::plugins::Registry;
 
 use super::CliError;
@@ -83,13 +86,13 @@ fn curriculum(registry: &Registry, a: &CurriculumArgs) -> Result<CurriculumRepor
 /// Arguments of `rsa bench env`.
 #[derive(Debug, Args)]
 pub struct EnvArgs {
-    /// Task (`point-imaze`, `point-imaze-trap`).
+    /// Task (`point-imaze`, `point-imaze-trap`, `hand-reach`, `hand-manipulate`).
     #[arg(long)]
     pub task: String,
     /// Env steps per timed run.
     #[arg(long, default_value_t = 200_000)]
     pub steps: u64,
-    /// Physics steps per env step (default: the task's).
+    /// Physics steps per env step (default: the task's; the hand's `hand.substeps`).
     #[arg(long)]
     pub frame_skip: Option<u32>,
     /// Timed runs (medians are reported).
@@ -147,10 +150,18 @@ fn print<T: serde::Serialize + std::fmt::Debug>(report: &T, json: bool) -> Resul
 pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
     match cmd {
         BenchCommand::Env(a) => {
-            let cfg = super::render::maze_config(registry, &a.task, &[])?;
             let opts = BenchOptions { steps: a.steps, frame_skip: a.frame_skip, repeats: a.repeats, seed: 0 };
-            let r =
-                bench_env(&a.task, &cfg, &opts).map_err(|e| rsa::plugins::PluginError::build(&a.task, e))?;
+            let r = if a.task == HAND_REACH {
+                let cfg: HandReachConfig = super::render::task_config(registry, &a.task, &[])?;
+                bench_hand_reach(&a.task, &cfg, &opts)
+            } else if a.task == HAND_MANIPULATE {
+                let cfg: HandManipulateConfig = super::render::task_config(registry, &a.task, &[])?;
+                bench_hand_manipulate(&a.task, &cfg, &opts)
+            } else {
+                let cfg = super::render::maze_config(registry, &a.task, &[])?;
+                bench_env(&a.task, &cfg, &opts)
+            }
+            .map_err(|e| rsa::plugins::PluginError::build(&a.task, e))?;
             if a.json {
                 print(&r, true)
             } else {

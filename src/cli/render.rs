@@ -1,9 +1,15 @@
-//! `rsa render`: a top-down PNG of a maze task, optionally with points and a trajectory.
+//! `rsa render`: a top-down PNG of a maze task, optionally with points and a trajectory, or two
+//! views of a hand task at its nominal start.
 
 use std::path::PathBuf;
 
 use clap::Args;
-use rsa::envs::{MazeLayout, POINT_IMAZE, POINT_IMAZE_TRAP, PointMazeConfig, PointMazeFactory};
+use rsa::core::Env;
+use rsa::envs::{
+    HAND_MANIPULATE, HAND_REACH, HandManipulateConfig, HandManipulateFactory, HandReachConfig,
+    HandReachFactory, HandScene, MazeLayout, POINT_IMAZE, POINT_IMAZE_TRAP, PointMazeConfig,
+    PointMazeFactory,
+};
 use rsa::plugins::{PluginSection, Registry, apply_override};
 use rsa::render::{Overlay, Rgb, render_maze_png};
 
@@ -12,7 +18,7 @@ use super::CliError;
 /// Arguments of `rsa render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// Task to draw (`point-imaze`, `point-imaze-trap`).
+    /// Task to draw (`point-imaze`, `point-imaze-trap`, `hand-reach`, `hand-manipulate`).
     #[arg(long)]
     pub task: String,
     /// Output PNG (default: <task>.png).
@@ -21,7 +27,7 @@ pub struct RenderArgs {
     /// Override task parameters: `--set map=[...]`, `--set cell_size=2.0` (keys of `[task]`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Points to mark, as `x,y` (repeatable), e.g. the paper's goals `--point 0.8,0.8`.
+    /// Points to mark, as `x,y` (repeatable), e.g. the paper's goals `--point 0.8,0.8` (mazes only).
     #[arg(long = "point", value_name = "X,Y")]
     pub points: Vec<String>,
 }
@@ -36,6 +42,16 @@ pub fn maze_config(registry: &Registry, task: &str, set: &[String]) -> Result<Po
             format!("a maze task: {POINT_IMAZE}, {POINT_IMAZE_TRAP}"),
         )));
     }
+    task_config(registry, task, set)
+}
+
+/// The resolved parameters (defaults merged, `set` overrides applied) of any registered task, as
+/// its config type.
+pub fn task_config<T: serde::de::DeserializeOwned>(
+    registry: &Registry,
+    task: &str,
+    set: &[String],
+) -> Result<T, CliError> {
     let mut params = toml::Table::new();
     for s in set {
         apply_override(&mut params, s)?;
@@ -45,6 +61,27 @@ pub fn maze_config(registry: &Registry, task: &str, set: &[String]) -> Result<Po
     Ok(resolved
         .try_into()
         .map_err(|e: toml::de::Error| rsa::plugins::PluginError::Parse(format!("[task]: {}", e.message())))?)
+}
+
+/// The picture of a hand task: HandReach at its nominal pose with one sampled goal's fingertips
+/// marked, HandManipulate at its nominal pose with the cube on the palm. `None` for other tasks.
+pub fn hand_scene(registry: &Registry, task: &str, set: &[String]) -> Result<Option<HandScene>, CliError> {
+    let build = |e| rsa::plugins::PluginError::build(task, e);
+    if task == HAND_REACH {
+        let f = HandReachFactory::new(task, task_config::<HandReachConfig>(registry, task, set)?)
+            .map_err(build)?;
+        let env = f.make_reach().map_err(build)?;
+        let mut scene = env.scene();
+        let goal = env.sample_goal(&mut rsa::core::stream(0, "render/goal"));
+        scene.goals = goal.chunks(3).map(|c| [f64::from(c[0]), f64::from(c[1]), f64::from(c[2])]).collect();
+        return Ok(Some(scene));
+    }
+    if task == HAND_MANIPULATE {
+        let cfg = task_config::<HandManipulateConfig>(registry, task, set)?;
+        let f = HandManipulateFactory::new(task, cfg).map_err(build)?;
+        return Ok(Some(f.make_manipulate().map_err(build)?.scene()));
+    }
+    Ok(None)
 }
 
 /// The maze layout of a maze task with its resolved parameters.
@@ -68,6 +105,12 @@ fn parse_point(s: &str) -> Result<[f32; 2], CliError> {
 
 /// Draws the task.
 pub fn render(registry: &Registry, a: &RenderArgs) -> Result<(), CliError> {
+    if let Some(scene) = hand_scene(registry, &a.task, &a.set)? {
+        let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("{}.png", a.task)));
+        rsa::render_hand::render_hand_png(&scene, &out).map_err(|e| CliError::Render(e.to_string()))?;
+        println!("wrote {}", out.display());
+        return Ok(());
+    }
     let layout = maze_layout(registry, &a.task, &a.set)?;
     let points = a.points.iter().map(|p| parse_point(p)).collect::<Result<Vec<_>, _>>()?;
     let mut overlay = Overlay::new();
