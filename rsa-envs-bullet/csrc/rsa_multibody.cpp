@@ -12,6 +12,9 @@ using rsa_detail::MultiBody;
 namespace {
 
 constexpr btScalar kPi = btScalar(3.14159265358979323846);
+// Broadphase filter group of the colliders of a multibody made without self-collision (above
+// Bullet's own groups, Default 1 .. Character 32); their mask excludes it.
+constexpr int kNoSelfCollisionGroup = 1 << 6;
 
 btVector3 vec3(const rsa_real *p) { return btVector3(p[0], p[1], p[2]); }
 btQuaternion quat(const rsa_real *p) { return btQuaternion(p[0], p[1], p[2], p[3]); }
@@ -155,6 +158,11 @@ void apply_commands(MultiBody &m, btScalar dt) {
         btScalar tau = -m.damping[d] * mb->getJointVel(link);
         if (m.actuation[d] == RSA_ACT_TORQUE) {
             tau += btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
+        } else if (m.actuation[d] == RSA_ACT_PD) {
+            const btScalar q = mb->getJointPos(link), v = mb->getJointVel(link);
+            tau += btClamped(m.kp[d] * (m.command[d] - q) - m.kd[d] * v, -m.max_effort[d], m.max_effort[d]);
+            if (q < m.lower[d]) tau -= m.limit_k[d] * (q - m.lower[d]) + m.limit_c[d] * v;
+            else if (q > m.upper[d]) tau -= m.limit_k[d] * (q - m.upper[d]) + m.limit_c[d] * v;
         } else if (m.actuation[d] == RSA_ACT_POSITION) {
             btMultiBodyJointMotor *motor = m.motor[d];
             motor->setPositionTarget(m.command[d], m.kp[d]);
@@ -214,7 +222,7 @@ bool valid_link_desc(const rsa_link_desc &l, int32_t index, int32_t n_shapes) {
     if (l.joint == RSA_JOINT_REVOLUTE) {
         if (vec3(l.axis).length2() < btScalar(1e-12)) return false;
         if (l.has_limits && !(std::isfinite(l.lower) && std::isfinite(l.upper) && l.lower <= l.upper)) return false;
-        if (l.actuation < RSA_ACT_NONE || l.actuation > RSA_ACT_POSITION) return false;
+        if (l.actuation < RSA_ACT_NONE || l.actuation > RSA_ACT_PD) return false;
         const rsa_real gains[5] = {l.max_effort, l.kp, l.kd, l.damping, l.armature};
         for (rsa_real g : gains) {
             if (!std::isfinite(g) || g < 0) return false;
@@ -284,6 +292,9 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
             m->kp.push_back(l.kp);
             m->kd.push_back(l.kd);
             m->damping.push_back(l.damping);
+            const bool soft = l.actuation == RSA_ACT_PD && l.has_limits;
+            m->limit_k.push_back(soft ? l.limit_stiffness : 0);
+            m->limit_c.push_back(soft ? l.limit_damping : 0);
             m->lower.push_back(l.has_limits ? l.lower : -kPi);
             m->upper.push_back(l.has_limits ? l.upper : kPi);
             m->command.push_back(0);
@@ -300,7 +311,7 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
         for (int32_t d = 0; d < m->dof(); ++d) {
             const btScalar q0 = btClamped(btScalar(0), m->lower[d], m->upper[d]);
             mb->setJointPos(m->dof_link[d], q0);
-            m->command[d] = m->actuation[d] == RSA_ACT_POSITION ? q0 : 0;
+            m->command[d] = (m->actuation[d] == RSA_ACT_POSITION || m->actuation[d] == RSA_ACT_PD) ? q0 : 0;
         }
         world->mb_world->addMultiBody(mb);
         auto add_collider = [&](int32_t link, const rsa_mass_desc &body) {
@@ -321,8 +332,13 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
             col->setActivationState(DISABLE_DEACTIVATION);
             if (link == -1) mb->setBaseCollider(col.get());
             else mb->getLink(link).m_collider = col.get();
-            const int mask = collides ? int(btBroadphaseProxy::AllFilter) : 0;
-            world->world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, mask);
+            // Without self-collision the links get a group of their own that their mask excludes:
+            // overlapping neighbours then make no broadphase pairs at all (about 15% of a hand's step).
+            const bool own_group = desc->self_collision == 0;
+            const int group = own_group ? kNoSelfCollisionGroup : int(btBroadphaseProxy::DefaultFilter);
+            const int all = int(btBroadphaseProxy::AllFilter);
+            const int mask = !collides ? 0 : own_group ? (all & ~kNoSelfCollisionGroup) : all;
+            world->world.addCollisionObject(col.get(), group, mask);
             m->colliders.push_back(std::move(col));
             m->collides.push_back(collides);
         };
@@ -331,7 +347,7 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
         for (int32_t i = 0; i < desc->n_links; ++i) {
             const rsa_link_desc &l = desc->links[i];
             if (l.joint != RSA_JOINT_REVOLUTE) continue;
-            if (l.has_limits) {
+            if (l.has_limits && l.actuation != RSA_ACT_PD) {
                 m->constraints.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(mb, i, l.lower, l.upper));
                 world->mb_world->addMultiBodyConstraint(m->constraints.back().get());
             }
@@ -505,7 +521,7 @@ int32_t rsa_multibody_bench_bare(rsa_world *world, int32_t mb, rsa_real dt, int3
         for (int64_t i = 0; i < n_steps; ++i) {
             for (int32_t d = 0; d < m->dof(); ++d) {
                 const btScalar u = next_unit();
-                if (m->actuation[d] == RSA_ACT_POSITION) {
+                if (m->actuation[d] == RSA_ACT_POSITION || m->actuation[d] == RSA_ACT_PD) {
                     m->command[d] = m->lower[d] + (u + 1) / 2 * (m->upper[d] - m->lower[d]);
                 } else {
                     m->command[d] = u * m->max_effort[d];

@@ -51,7 +51,13 @@ enum rsa_actuation {
     RSA_ACT_TORQUE = 1,
     /** The command is a position target (rad) of a btMultiBodyJointMotor with gains kp, kd and
      *  at most max_effort N m (max impulse max_effort x dt per physics step). */
-    RSA_ACT_POSITION = 2
+    RSA_ACT_POSITION = 2,
+    /** The command is a position target (rad) of an explicit PD torque recomputed at every physics
+     *  step: kp (target - q) - kd qdot (kp in N m/rad, kd in N m s/rad), clamped to
+     *  [-max_effort, max_effort] (MuJoCo's position actuator with joint damping; no constraint row).
+     *  With has_limits the range is soft: no limit constraint is made, and beyond the range the
+     *  unclamped torque -limit_stiffness (q - bound) - limit_damping qdot is added. */
+    RSA_ACT_PD = 3
 };
 
 /** One collision shape of a body, placed in the body's frame. */
@@ -121,6 +127,10 @@ typedef struct rsa_link_desc {
     /** Rotor inertia in kg m^2 added to the link's inertia about the joint axis (MuJoCo's
      *  `armature`, approximated as part of the link). */
     rsa_real armature;
+    /** RSA_ACT_PD with has_limits: stiffness of the soft limits in N m/rad. */
+    rsa_real limit_stiffness;
+    /** RSA_ACT_PD with has_limits: damping of the soft limits in N m s/rad. */
+    rsa_real limit_damping;
 } rsa_link_desc;
 
 /** A whole multibody. */
@@ -133,7 +143,9 @@ typedef struct rsa_multibody_desc {
     rsa_real base_pos[3];
     /** Initial base orientation (world, x y z w). */
     rsa_real base_rot[4];
-    /** Non-zero: non-adjacent links of this multibody collide with each other (adjacent never do). */
+    /** Non-zero: non-adjacent links of this multibody collide with each other (adjacent never do).
+     *  Zero: its colliders are kept out of each other's broadphase pairs (a filter group of their
+     *  own), so they also never collide with another multibody made without self-collision. */
     int32_t self_collision;
     /** Linear damping of the multibody (Bullet's default is 0.04; 0 = none). */
     rsa_real linear_damping;

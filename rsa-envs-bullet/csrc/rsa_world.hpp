@@ -76,6 +76,9 @@ struct MultiBody {
     std::vector<btScalar> kp;
     std::vector<btScalar> kd;
     std::vector<btScalar> damping;
+    // Soft-limit gains of RSA_ACT_PD joints with limits (0 otherwise).
+    std::vector<btScalar> limit_k;
+    std::vector<btScalar> limit_c;
     std::vector<btScalar> lower;
     std::vector<btScalar> upper;
     std::vector<btScalar> command;

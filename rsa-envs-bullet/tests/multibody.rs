@@ -279,3 +279,42 @@ fn bad_descriptions_name_the_item() {
     assert!(w.multibody_state(mb, &mut s).is_err(), "wrong dof is an error, not a crash");
     assert!(w.set_joint_commands(mb, &[Real::NAN]).is_err());
 }
+
+#[test]
+fn an_explicit_pd_joint_settles_at_the_static_offset_and_its_soft_limit_holds() {
+    // Pendulum m = 1 kg, l = 0.5 m held horizontal-ish: kp (target - q) = m g l sin(q) at rest.
+    let (kp, kd) = (200.0, 5.0);
+    let pd = Actuation::Pd { kp, kd, max: 50.0, limit_stiffness: 2000.0, limit_damping: 10.0 };
+    let joint = Joint::revolute([0.0, 1.0, 0.0]).with_actuation(pd).with_limits(-1.0, 0.5);
+    let mut w = world();
+    let mb = w.add_multibody(&pendulum(0.5, 1.0, 0.002, joint)).expect("arm");
+    let mut s = MultiBodyState::new(1);
+    w.set_joint_targets(mb, &[0.3]).expect("target");
+    for _ in 0..4000 {
+        w.step_multibody(mb, None, 0.001, 1, &mut s).expect("step");
+    }
+    let q = s.q()[0];
+    // Gravity pulls the pendulum back towards q = 0 (it hangs along -z; q rotates it about y).
+    let residual = kp * (0.3 - q) - 1.0 * G * 0.5 * q.sin();
+    assert!(residual.abs() < 1e-2 && s.qdot()[0].abs() < 1e-3, "q {q}: residual torque {residual}");
+    // A target beyond the upper limit: the soft limit stops the joint just past 0.5.
+    w.set_joint_targets(mb, &[1.4]).expect("target");
+    let mut peak: Real = 0.0;
+    for _ in 0..4000 {
+        w.step_multibody(mb, None, 0.001, 1, &mut s).expect("step");
+        peak = peak.max(s.q()[0]);
+    }
+    let q = s.q()[0];
+    assert!(q > 0.5 && q < 0.56 && peak < 0.6, "q {q}, peak {peak}");
+    // The PD part is clamped: with max 0.1 N m it cannot lift the 2.45 N m pendulum far.
+    let weak = Actuation::Pd { kp, kd, max: 0.1, limit_stiffness: 0.0, limit_damping: 0.0 };
+    let mut w = world();
+    let mb = w
+        .add_multibody(&pendulum(0.5, 1.0, 0.002, Joint::revolute([0.0, 1.0, 0.0]).with_actuation(weak)))
+        .expect("weak");
+    w.set_joint_targets(mb, &[1.0]).expect("target");
+    for _ in 0..4000 {
+        w.step_multibody(mb, None, 0.001, 1, &mut s).expect("step");
+    }
+    assert!(s.q()[0].abs() < 0.05, "a 0.1 N m actuator lifted it to {}", s.q()[0]);
+}

@@ -50,6 +50,24 @@ pub enum Actuation {
         /// Torque bound in N m.
         max: Real,
     },
+    /// The joint command is a position target in rad, tracked by an explicit PD torque
+    /// `kp (target - q) - kd qdot` clamped to `[-max, max]` and recomputed every physics step
+    /// (MuJoCo's position actuator with joint damping; no constraint row, so several times cheaper
+    /// than [`Actuation::Position`], but explicit: give the joint an armature for stability). With
+    /// limits, the range is soft: no limit constraint; beyond it the torque
+    /// `-limit_stiffness (q - bound) - limit_damping qdot` is added, unclamped.
+    Pd {
+        /// Position gain in N m/rad.
+        kp: Real,
+        /// Velocity gain (damping) in N m s/rad.
+        kd: Real,
+        /// Torque bound of the PD part in N m.
+        max: Real,
+        /// Soft-limit stiffness in N m/rad.
+        limit_stiffness: Real,
+        /// Soft-limit damping in N m s/rad.
+        limit_damping: Real,
+    },
     /// The joint command is a position target in rad, tracked by a btMultiBodyJointMotor.
     Position {
         /// Position gain of Bullet's motor constraint (an ERP-like factor, typically in (0, 1]).

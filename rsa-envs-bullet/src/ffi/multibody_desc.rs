@@ -89,6 +89,13 @@ impl MultiBodyDesc {
                 match actuation {
                     Actuation::None => {}
                     Actuation::Torque { max } => non_negative(&item("joint.actuation.max"), max)?,
+                    Actuation::Pd { kp, kd, max, limit_stiffness, limit_damping } => {
+                        non_negative(&item("joint.actuation.kp"), kp)?;
+                        non_negative(&item("joint.actuation.kd"), kd)?;
+                        non_negative(&item("joint.actuation.max"), max)?;
+                        non_negative(&item("joint.actuation.limit_stiffness"), limit_stiffness)?;
+                        non_negative(&item("joint.actuation.limit_damping"), limit_damping)?;
+                    }
                     Actuation::Position { kp, kd, max } => {
                         non_negative(&item("joint.actuation.kp"), kp)?;
                         non_negative(&item("joint.actuation.kd"), kd)?;
@@ -135,6 +142,14 @@ impl MultiBodyDesc {
                     Actuation::Torque { max } => {
                         raw.actuation = sys::RSA_ACT_TORQUE as i32;
                         raw.max_effort = max;
+                    }
+                    Actuation::Pd { kp, kd, max, limit_stiffness, limit_damping } => {
+                        raw.actuation = sys::RSA_ACT_PD as i32;
+                        raw.kp = kp;
+                        raw.kd = kd;
+                        raw.max_effort = max;
+                        raw.limit_stiffness = limit_stiffness;
+                        raw.limit_damping = limit_damping;
                     }
                     Actuation::Position { kp, kd, max } => {
                         raw.actuation = sys::RSA_ACT_POSITION as i32;
