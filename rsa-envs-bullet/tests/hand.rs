@@ -3,8 +3,8 @@
 
 use rsa_core::{Env, EnvError, EnvFactory};
 use rsa_envs_bullet::{
-    Frame, HAND_JOINTS, HandManipulate, HandManipulateConfig, HandManipulateFactory, HandReachConfig,
-    HandReachFactory, MANIPULATE_INITIAL_POSE, Quat, fingertips, random_configuration,
+    Frame, HAND_JOINTS, HandDrive, HandManipulate, HandManipulateConfig, HandManipulateFactory,
+    HandReachConfig, HandReachFactory, MANIPULATE_INITIAL_POSE, Quat, fingertips, random_configuration,
 };
 
 fn reach() -> HandReachFactory {
@@ -50,10 +50,17 @@ fn fingertip_sites_agree_with_forward_kinematics_of_the_joint_angles() {
 
 #[test]
 fn pd_motors_bring_every_joint_to_its_target() {
-    let f = reach();
+    for (drive, n) in [(HandDrive::PdTorque, 10), (HandDrive::BulletMotor, 3)] {
+        let mut cfg = HandReachConfig::default();
+        cfg.hand.drive = drive;
+        pd_reaches_targets(&HandReachFactory::new("hand-reach", cfg).expect("factory"), n);
+    }
+}
+
+fn pd_reaches_targets(f: &HandReachFactory, n: usize) {
     let mut env = f.make_reach().expect("env");
     let mut rng = rsa_core::stream(2, "pd");
-    for _ in 0..10 {
+    for _ in 0..n {
         let q = random_configuration(f.model(), &mut rng);
         let a = f.model().action_for(&q);
         for _ in 0..40 {

@@ -98,6 +98,9 @@ pub struct EnvArgs {
     /// Timed runs (medians are reported).
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
+    /// Override task parameters, as for `rsa render`: `--set hand.limits=\"constraint\"`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -152,13 +155,13 @@ pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
         BenchCommand::Env(a) => {
             let opts = BenchOptions { steps: a.steps, frame_skip: a.frame_skip, repeats: a.repeats, seed: 0 };
             let r = if a.task == HAND_REACH {
-                let cfg: HandReachConfig = super::render::task_config(registry, &a.task, &[])?;
+                let cfg: HandReachConfig = super::render::task_config(registry, &a.task, &a.set)?;
                 bench_hand_reach(&a.task, &cfg, &opts)
             } else if a.task == HAND_MANIPULATE {
-                let cfg: HandManipulateConfig = super::render::task_config(registry, &a.task, &[])?;
+                let cfg: HandManipulateConfig = super::render::task_config(registry, &a.task, &a.set)?;
                 bench_hand_manipulate(&a.task, &cfg, &opts)
             } else {
-                let cfg = super::render::maze_config(registry, &a.task, &[])?;
+                let cfg = super::render::maze_config(registry, &a.task, &a.set)?;
                 bench_env(&a.task, &cfg, &opts)
             }
             .map_err(|e| rsa::plugins::PluginError::build(&a.task, e))?;

@@ -3,12 +3,8 @@
 
 use super::kinematics::Frame;
 use super::rotation::{Quat, Vec3, sub};
-use super::{HandConfig, HandDrive, HandLimits, HandModel, LinkShape};
+use super::{HandConfig, HandDrive, HandModel, LinkShape};
 use crate::{Actuation, Axis, BodyDesc, Joint, LinkDesc, Mass, MultiBodyDesc, Real, ShapeDesc};
-
-/// Bound the shim applies to the commanded torque (N m): the PD part is clamped to the joint's
-/// bound before, the penalty limit torque is a structural stop and must pass.
-const PENALTY_TORQUE_BOUND: Real = 1000.0;
 
 /// `(w, x, y, z)` -> Bullet's `(x, y, z, w)`.
 pub(crate) fn to_xyzw(q: Quat) -> [Real; 4] {
@@ -58,20 +54,28 @@ pub(crate) fn hand_desc(model: &HandModel, cfg: &HandConfig, base: Frame) -> Mul
         };
         let max = Real::from(if j.wrist { cfg.wrist_max_torque } else { cfg.finger_max_torque });
         let actuation = match cfg.drive {
-            // The PD part is clamped to `max` in Rust; the penalty limit torque on top is not.
-            HandDrive::PdTorque => Actuation::Torque { max: PENALTY_TORQUE_BOUND },
+            HandDrive::PdTorque => {
+                let (kp, kd) =
+                    if j.wrist { (cfg.wrist_kp, cfg.wrist_kd) } else { (cfg.finger_kp, cfg.finger_kd) };
+                Actuation::Pd {
+                    kp: Real::from(kp),
+                    kd: Real::from(kd),
+                    max,
+                    limit_stiffness: Real::from(cfg.limit_stiffness),
+                    limit_damping: Real::from(cfg.limit_damping),
+                }
+            }
             HandDrive::BulletMotor => Actuation::Position {
                 kp: Real::from(cfg.bullet_motor_kp),
                 kd: Real::from(cfg.bullet_motor_kd),
                 max,
             },
         };
-        let mut joint = Joint::revolute(real3(j.frame.rotate(j.axis)))
+        // The PD drive makes the limits soft (penalty); the Bullet motor holds them by constraints.
+        let joint = Joint::revolute(real3(j.frame.rotate(j.axis)))
             .with_actuation(actuation)
-            .with_damping(0.0, Real::from(if j.wrist { cfg.wrist_armature } else { cfg.finger_armature }));
-        if cfg.limits == HandLimits::Constraint {
-            joint = joint.with_limits(j.range[0] as Real, j.range[1] as Real);
-        }
+            .with_damping(0.0, Real::from(if j.wrist { cfg.wrist_armature } else { cfg.finger_armature }))
+            .with_limits(j.range[0] as Real, j.range[1] as Real);
         let parent_com = j.parent.map_or([0.0; 3], |p| model.joints[p].shape.com());
         let link = LinkDesc::new(j.parent, joint, body)
             .with_frame_rot(to_xyzw(j.frame))

@@ -1,6 +1,6 @@
 //! [`HandConfig`]: geometry, masses, motors and physics rate of the dexterous hand (shared by both hand tasks).
 
-use super::{HandDrive, HandLimits};
+use super::HandDrive;
 use crate::Error;
 use serde::{Deserialize, Serialize};
 
@@ -31,10 +31,8 @@ pub struct HandConfig {
     /// Mass of the shapeless links between two joints at one point (knuckles, thumb hub) in kg
     /// (default: 0.005).
     pub hub_mass: f32,
-    /// How targets drive the joints: `pd_torque` (default) or `bullet_motor`.
+    /// How targets drive the joints and limits are held: `pd_torque` (default) or `bullet_motor`.
     pub drive: HandDrive,
-    /// How joint ranges are held: `penalty` (default) or `constraint`.
-    pub limits: HandLimits,
     /// `pd_torque`: finger position gain in N m/rad (default: 5.0).
     pub finger_kp: f32,
     /// `pd_torque`: finger damping in N m s/rad (default: 0.15, near critical with the armature).
@@ -52,9 +50,9 @@ pub struct HandConfig {
     pub bullet_motor_kp: f32,
     /// `bullet_motor`: Bullet's motor kd (default: 1.0).
     pub bullet_motor_kd: f32,
-    /// `penalty` limits: stiffness beyond a joint's range in N m/rad (default: 100.0).
+    /// `pd_torque`: soft-limit stiffness beyond a joint's range in N m/rad (default: 100.0).
     pub limit_stiffness: f32,
-    /// `penalty` limits: damping beyond a joint's range in N m s/rad (default: 0.1).
+    /// `pd_torque`: soft-limit damping beyond a joint's range in N m s/rad (default: 0.1).
     pub limit_damping: f32,
     /// Largest torque of a finger joint in N m (default: 1.0).
     pub finger_max_torque: f32,
@@ -90,7 +88,6 @@ impl Default for HandConfig {
             density: 1000.0,
             hub_mass: 0.005,
             drive: HandDrive::PdTorque,
-            limits: HandLimits::Penalty,
             finger_kp: 5.0,
             finger_kd: 0.15,
             wrist_kp: 100.0,
@@ -187,13 +184,6 @@ impl HandConfig {
         }
         in_range("hand.distal_coupling", self.distal_coupling, 0.0, 2.0, "in [0, 2]")?;
         in_range("hand.friction", self.friction, 0.0, 10.0, "in [0, 10]")?;
-        if self.drive == HandDrive::BulletMotor && self.limits == HandLimits::Penalty {
-            return Err(field_err(
-                "hand.limits",
-                "\"penalty\"",
-                "must be \"constraint\" with `hand.drive = \"bullet_motor\"` (the motors take targets, not the penalty torques)".into(),
-            ));
-        }
         if self.dt > 0.02 {
             return Err(field_err(
                 "hand.dt",

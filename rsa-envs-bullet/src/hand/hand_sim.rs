@@ -4,7 +4,7 @@
 use super::hand_body::{from_xyzw, hand_desc, real_to_f64, real3, site_in_link_frame, to_xyzw};
 use super::kinematics::Frame;
 use super::rotation::{Quat, Vec3};
-use super::{HAND_FINGERTIPS, HAND_JOINTS, HandConfig, HandDrive, HandLimits, HandModel};
+use super::{HAND_FINGERTIPS, HAND_JOINTS, HandConfig, HandModel};
 use crate::{BodyId, BodyPose, BoxDesc, Error, Link, MultiBodyId, MultiBodyState, Real, World};
 
 /// The cube and the floor under the hand (HandManipulate).
@@ -24,23 +24,8 @@ pub(crate) struct HandSim {
     cube: Option<BodyId>,
     state: MultiBodyState,
     targets: [Real; HAND_JOINTS],
-    torques: [Real; HAND_JOINTS],
-    gains: Vec<JointGains>,
-    drive: HandDrive,
     dt: Real,
     substeps: i32,
-}
-
-/// The explicit PD and penalty-limit numbers of one joint (`pd_torque` drive).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct JointGains {
-    kp: f64,
-    kd: f64,
-    max: f64,
-    range: [f64; 2],
-    /// Penalty stiffness and damping beyond the range (0 with constraint limits).
-    limit_k: f64,
-    limit_c: f64,
 }
 
 impl HandSim {
@@ -70,9 +55,6 @@ impl HandSim {
             cube,
             state: MultiBodyState::new(HAND_JOINTS),
             targets: [0.0; HAND_JOINTS],
-            torques: [0.0; HAND_JOINTS],
-            gains: joint_gains(model, cfg),
-            drive: cfg.drive,
             dt: Real::from(cfg.dt),
             substeps: i32::try_from(cfg.substeps).unwrap_or(i32::MAX),
         };
@@ -83,57 +65,20 @@ impl HandSim {
             sim.targets[k] = qk as Real;
         }
         sim.world.set_multibody_state(hand, &sim.state)?;
-        if sim.drive == HandDrive::BulletMotor {
-            sim.world.set_joint_targets(hand, &sim.targets)?;
-        }
+        sim.world.set_joint_targets(hand, &sim.targets)?;
         if let (Some(id), Some(p)) = (cube, cube_pose) {
             sim.world.set_body_pose(id, p)?;
         }
         Ok(sim)
     }
 
-    /// One control step towards joint `targets` (24, radians): `substeps` physics steps, the PD
-    /// torques recomputed before each (`pd_torque`), or the motors' targets set once (`bullet_motor`).
+    /// One control step towards joint `targets` (24, radians) in one FFI call: `substeps`
+    /// physics steps, the PD torques (or the motors) acting at each.
     pub(crate) fn step(&mut self, targets: &[f64]) -> Result<(), Error> {
         for (t, &v) in self.targets.iter_mut().zip(targets) {
             *t = v as Real;
         }
-        match self.drive {
-            HandDrive::BulletMotor => self.world.step_multibody(
-                self.hand,
-                Some(&self.targets),
-                self.dt,
-                self.substeps,
-                &mut self.state,
-            ),
-            HandDrive::PdTorque => {
-                for _ in 0..self.substeps {
-                    self.pd_torques(targets);
-                    self.world.step_multibody(self.hand, Some(&self.torques), self.dt, 1, &mut self.state)?;
-                }
-                Ok(())
-            }
-        }
-    }
-
-    /// `kp (target - q) - kd qdot` clamped to the joint's bound, plus the penalty beyond the
-    /// range (a structural stop, not clamped).
-    fn pd_torques(&mut self, targets: &[f64]) {
-        for (k, g) in self.gains.iter().enumerate() {
-            let (q, v) = (self.q(k), self.qdot(k));
-            let mut tau = (g.kp * (targets[k] - q) - g.kd * v).clamp(-g.max, g.max);
-            let beyond = if q < g.range[0] {
-                q - g.range[0]
-            } else if q > g.range[1] {
-                q - g.range[1]
-            } else {
-                0.0
-            };
-            if beyond != 0.0 {
-                tau -= g.limit_k * beyond + g.limit_c * v;
-            }
-            self.torques[k] = tau as Real;
-        }
+        self.world.step_multibody(self.hand, Some(&self.targets), self.dt, self.substeps, &mut self.state)
     }
 
     /// Joint angle `k`.
@@ -173,29 +118,6 @@ impl HandSim {
     pub(crate) fn bench_bare(&mut self, n_steps: u64, seed: u64) -> Result<f64, Error> {
         self.world.bench_multibody_bare(self.hand, self.dt, self.substeps, n_steps, seed)
     }
-}
-
-fn joint_gains(model: &HandModel, cfg: &HandConfig) -> Vec<JointGains> {
-    let penalty = cfg.limits == HandLimits::Penalty;
-    model
-        .joints
-        .iter()
-        .map(|j| {
-            let (kp, kd, max) = if j.wrist {
-                (cfg.wrist_kp, cfg.wrist_kd, cfg.wrist_max_torque)
-            } else {
-                (cfg.finger_kp, cfg.finger_kd, cfg.finger_max_torque)
-            };
-            JointGains {
-                kp: f64::from(kp),
-                kd: f64::from(kd),
-                max: f64::from(max),
-                range: j.range,
-                limit_k: if penalty { f64::from(cfg.limit_stiffness) } else { 0.0 },
-                limit_c: if penalty { f64::from(cfg.limit_damping) } else { 0.0 },
-            }
-        })
-        .collect()
 }
 
 /// A cube pose at rest with position `pos` and orientation `rot`.

@@ -22,7 +22,7 @@ mod tasks;
 pub use goal_mode::GoalMode;
 pub use goals::{cube_goal, perturbed_pose, random_configuration, random_rotation, random_yaw};
 pub use hand_config::HandConfig;
-pub use hand_drive::{HandDrive, HandLimits};
+pub use hand_drive::HandDrive;
 pub use hand_model::{
     Actuator, Fingertip, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandJoint, HandModel, LinkShape,
 };
