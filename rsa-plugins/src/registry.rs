@@ -211,16 +211,27 @@ impl<T> Table<Build<T>> {
     }
 }
 
-/// Merges `over` into `base` recursively (tables merge, everything else replaces).
+/// Tag keys of internally tagged config enums (`kind = "rbf_grid"`, `mode = "relative"`).
+const ENUM_TAGS: [&str; 2] = ["kind", "mode"];
+
+/// Merges `over` into `base` recursively (tables merge, everything else replaces). A table that
+/// names another variant of a tagged enum than the default (a different `kind` or `mode`)
+/// replaces the default whole: the default variant's fields do not belong to the new one.
 pub fn merge_tables(base: &mut toml::Table, over: &toml::Table) {
     for (k, v) in over {
         match (base.get_mut(k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) if !other_variant(b, o) => {
+                merge_tables(b, o)
+            }
             _ => {
                 base.insert(k.clone(), v.clone());
             }
         }
     }
+}
+
+fn other_variant(base: &toml::Table, over: &toml::Table) -> bool {
+    ENUM_TAGS.iter().any(|t| matches!((base.get(*t), over.get(*t)), (Some(a), Some(b)) if a != b))
 }
 
 fn defaults_of<C: PluginConfig>() -> Result<toml::Table, PluginError> {

@@ -214,3 +214,20 @@ fn hand_tasks_are_built_from_toml_with_nested_hand_fields() {
     assert_eq!((f.spec().state_dim, f.spec().goal_dim), (63, 15));
     assert!(!f.spec().has_irreversible_states);
 }
+
+#[test]
+fn a_nested_table_of_another_enum_variant_replaces_the_default() {
+    let mut base: toml::Table =
+        toml::from_str("features = { kind = \"rbf_grid\", centres = [5, 3], sigma = 0.6 }\nl2 = 1.0")
+            .unwrap();
+    let over: toml::Table =
+        toml::from_str("features = { kind = \"random_fourier\", n_features = 8 }").unwrap();
+    rsa_plugins::merge_tables(&mut base, &over);
+    let f = base["features"].as_table().unwrap();
+    assert_eq!(f.len(), 2, "{f:?}");
+    assert_eq!(base["l2"].as_float(), Some(1.0));
+    let same: toml::Table =
+        toml::from_str("features = { kind = \"random_fourier\", lengthscale = 0.5 }").unwrap();
+    rsa_plugins::merge_tables(&mut base, &same);
+    assert_eq!(base["features"].as_table().unwrap().len(), 3, "same variant: fields merge");
+}
