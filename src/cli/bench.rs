@@ -98,7 +98,7 @@ pub struct EnvArgs {
     /// Timed runs (medians are reported).
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
-    /// Override task parameters, as for `rsa render`: `--set hand.limits=\"constraint\"`.
+    /// Override task parameters, as for `rsa render`: `--set hand.drive=\"bullet_motor\"`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Print JSON.
