@@ -34,6 +34,14 @@ int32_t rsa_world_set_contact_threshold(rsa_world *world, rsa_real threshold) {
     });
 }
 
+int32_t rsa_world_set_solver_iterations(rsa_world *world, int32_t iterations) {
+    return guarded([&]() -> int32_t {
+        if (!world || iterations < 1 || iterations > 1000) return RSA_ERR_BAD_ARG;
+        world->world.getSolverInfo().m_numIterations = iterations;
+        return RSA_OK;
+    });
+}
+
 int32_t rsa_world_add_static_box(rsa_world *world, const rsa_real *half, const rsa_real *center,
                                  rsa_real friction, rsa_real restitution, int32_t *out_id) {
     return guarded([&]() -> int32_t {

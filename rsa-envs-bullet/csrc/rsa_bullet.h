@@ -81,6 +81,12 @@ void rsa_world_free(rsa_world *world);
 int32_t rsa_world_set_contact_threshold(rsa_world *world, rsa_real threshold);
 
 /**
+ * Sets the number of solver iterations per physics step (Bullet's btContactSolverInfo
+ * m_numIterations, default 10), for contacts, joint limits and motors alike. Must be in 1..=1000.
+ */
+int32_t rsa_world_set_solver_iterations(rsa_world *world, int32_t iterations);
+
+/**
  * Adds a static axis-aligned box with half extents `half[3]` centred at `center[3]`.
  * Writes the new body id to `out_id`.
  */

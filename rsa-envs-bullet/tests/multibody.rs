@@ -318,3 +318,13 @@ fn an_explicit_pd_joint_settles_at_the_static_offset_and_its_soft_limit_holds() 
     }
     assert!(s.q()[0].abs() < 0.05, "a 0.1 N m actuator lifted it to {}", s.q()[0]);
 }
+
+#[test]
+fn solver_iterations_are_settable_within_bounds() {
+    let mut w = world();
+    w.set_solver_iterations(4).expect("4 iterations");
+    assert!(w.set_solver_iterations(0).is_err());
+    assert!(w.set_solver_iterations(1001).is_err());
+    let mut rigid = World::new([0.0, 0.0, -G]).expect("rigid world");
+    rigid.set_solver_iterations(20).expect("rigid worlds too");
+}

@@ -192,6 +192,15 @@ impl World {
         check("rsa_world_set_contact_threshold", code)
     }
 
+    /// Solver iterations per physics step (Bullet's default 10) for contacts, limits and motors;
+    /// `iterations` must be in 1..=1000.
+    pub fn set_solver_iterations(&mut self, iterations: u32) -> Result<(), Error> {
+        let n = i32::try_from(iterations).unwrap_or(i32::MAX);
+        // SAFETY: live, exclusively borrowed world; scalar argument.
+        let code = unsafe { sys::rsa_world_set_solver_iterations(self.raw.as_ptr(), n) };
+        check("rsa_world_set_solver_iterations", code)
+    }
+
     /// Adds a static axis-aligned box of half extents `half` centred at `center`.
     pub fn add_static_box(
         &mut self,
