@@ -67,6 +67,10 @@ pub struct HandConfig {
     pub dt: f32,
     /// Physics steps per env step (default: 20, i.e. 25 Hz control as GR).
     pub substeps: u32,
+    /// Bullet solver iterations per physics step for the contacts (and, with `bullet_motor`, the
+    /// motors and limits) (default: 4; Bullet's 10 costs 6% more instructions on HandManipulate,
+    /// docs/benchmarks.md, for no difference the tests can see).
+    pub solver_iterations: u32,
     /// Gravity in m/s^2, pointing down -z (default: 9.81).
     pub gravity: f32,
     /// Bound of every joint speed in rad/s in the state box; a speed beyond 10 x this is a blow-up
@@ -104,6 +108,7 @@ impl Default for HandConfig {
             friction: 1.0,
             dt: 0.002,
             substeps: 20,
+            solver_iterations: 4,
             gravity: 9.81,
             joint_speed_bound: 60.0,
         }
@@ -189,6 +194,13 @@ impl HandConfig {
                 "hand.dt",
                 self.dt,
                 "must be <= 0.02 s for a stable multibody solve".into(),
+            ));
+        }
+        if self.solver_iterations == 0 || self.solver_iterations > 1000 {
+            return Err(field_err(
+                "hand.solver_iterations",
+                self.solver_iterations,
+                "must be in 1..=1000".into(),
             ));
         }
         if self.substeps == 0 || self.substeps > 10_000 {

@@ -40,6 +40,7 @@ impl HandSim {
         cube_pose: Option<&BodyPose>,
     ) -> Result<Self, Error> {
         let mut world = World::new_multibody([0.0, 0.0, -Real::from(cfg.gravity)])?;
+        world.set_solver_iterations(cfg.solver_iterations)?;
         let hand = world.add_multibody(&hand_desc(model, cfg, base))?;
         let mut cube = None;
         if let Some(s) = scene {
