@@ -73,8 +73,9 @@ impl HandManipulateFactory {
             floor_top: face - f64::from(cfg.floor_depth),
         };
         let r = rest.map(|v| v as f32);
+        // Quaternions are observed with w >= 0 (q and -q are one rotation).
         let goal_low =
-            vec![r[0] - CUBE_BOX_HALF, r[1] - CUBE_BOX_HALF, r[2] - CUBE_BOX_HALF, -1.0, -1.0, -1.0, -1.0];
+            vec![r[0] - CUBE_BOX_HALF, r[1] - CUBE_BOX_HALF, r[2] - CUBE_BOX_HALF, 0.0, -1.0, -1.0, -1.0];
         let goal_high =
             vec![r[0] + CUBE_BOX_HALF, r[1] + CUBE_BOX_HALF, r[2] + CUBE_BOX_HALF, 1.0, 1.0, 1.0, 1.0];
         let v = cfg.hand.joint_speed_bound;
@@ -92,7 +93,7 @@ impl HandManipulateFactory {
         // Below the rest position the cube can fall to the floor (then it is dropped).
         let floor_z = scene.floor_top as f32;
         let reach = CUBE_FLOOR_HALF as f32;
-        state_low.extend([r[0] - reach, r[1] - reach, floor_z, -1.0, -1.0, -1.0, -1.0]);
+        state_low.extend([r[0] - reach, r[1] - reach, floor_z, 0.0, -1.0, -1.0, -1.0]);
         state_high.extend([r[0] + reach, r[1] + reach, goal_high[2], 1.0, 1.0, 1.0, 1.0]);
         let spec = EnvSpec {
             name: name.to_string(),
