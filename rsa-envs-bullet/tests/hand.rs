@@ -3,8 +3,8 @@
 
 use rsa_core::{Env, EnvError, EnvFactory};
 use rsa_envs_bullet::{
-    Frame, HAND_JOINTS, HandDrive, HandManipulate, HandManipulateConfig, HandManipulateFactory,
-    HandReachConfig, HandReachFactory, MANIPULATE_INITIAL_POSE, Quat, fingertips, random_configuration,
+    Frame, HandDrive, HandManipulate, HandManipulateConfig, HandManipulateFactory, HandReachConfig,
+    HandReachFactory, MANIPULATE_INITIAL_POSE, Quat, fingertips, random_configuration,
 };
 
 fn reach() -> HandReachFactory {
@@ -211,5 +211,4 @@ fn a_blow_up_is_an_error_remembered_until_a_reset() {
     let bad = HandManipulateConfig { cube_size: 0.5, ..HandManipulateConfig::default() };
     let e = HandManipulateFactory::new("hand-manipulate", bad).unwrap_err().to_string();
     assert!(e.contains("cube_size"), "{e}");
-    let _ = HAND_JOINTS;
 }
