@@ -212,3 +212,46 @@ fn a_blow_up_is_an_error_remembered_until_a_reset() {
     let e = HandManipulateFactory::new("hand-manipulate", bad).unwrap_err().to_string();
     assert!(e.contains("cube_size"), "{e}");
 }
+
+#[test]
+fn opening_the_fingers_that_hold_the_cube_on_a_tilted_palm_drops_it() {
+    let f = manipulate();
+    let mut env = f.make_manipulate().expect("env");
+    // Curl the four fingers up into a wall (J2 = 1.2 rad), then tilt the palm 40 degrees towards
+    // them (WRJ0 at -0.698): the cube slides against the fingers and is held there.
+    let mut q = MANIPULATE_INITIAL_POSE.map(f64::from);
+    let j2 = ["FFJ2", "MFJ2", "RFJ2", "LFJ2"]
+        .map(|n| f.model().joints.iter().position(|j| j.name == n).expect("joint"));
+    for &j in &j2 {
+        q[j] = 1.2;
+    }
+    let mut hold = f.model().action_for(&q);
+    for _ in 0..30 {
+        env.step(&hold).expect("curl");
+    }
+    hold[1] = -1.0;
+    let (p0, _) = env.cube();
+    for t in 0..150 {
+        env.step(&hold).expect("tilt");
+        assert!(!env.is_irreversible(), "dropped while held, step {t}");
+    }
+    let (p1, _) = env.cube();
+    assert!(p1[1] > p0[1] + 0.02, "the cube slid towards the fingers: y {} -> {}", p0[1], p1[1]);
+    // Open the fingers, palm still tilted: the cube slides off over them.
+    for &j in &j2 {
+        q[j] = 0.0;
+    }
+    let mut open = f.model().action_for(&q);
+    open[1] = -1.0;
+    let t = (1..=100).find(|_| {
+        env.step(&open).expect("open");
+        env.is_irreversible()
+    });
+    assert!(t.is_some(), "opening the hand did not drop the cube");
+    let mut rng = rsa_core::stream(8, "after");
+    for _ in 0..200 {
+        let a: Vec<f32> = (0..20).map(|_| rsa_core::uniform(&mut rng, -1.0, 1.0)).collect();
+        env.step(&a).expect("step");
+        assert!(env.is_irreversible(), "left the dropped state");
+    }
+}
