@@ -26,16 +26,20 @@ fn render_draws_both_hand_tasks_and_names_bad_fields() {
 
 #[test]
 fn bench_env_measures_the_hand_tasks() {
-    for (task, peer) in [("hand-reach", "HandReach-v3"), ("hand-manipulate", "HandManipulateBlock-v1")] {
+    for (task, peer) in [("hand-reach", "GR HandReach-v3"), ("hand-manipulate", "GR HandManipulateBlock-v1")]
+    {
         let o = rsa(&["bench", "env", "--task", task, "--steps", "20", "--repeats", "1", "--json"]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         assert_eq!(
-            (r["task"].as_str(), r["peer"].as_str(), r["frame_skip"].as_u64()),
+            (r["task"].as_str(), r["peer"]["name"].as_str(), r["frame_skip"].as_u64()),
             (Some(task), Some(peer), Some(20))
         );
         assert!(
             r["env_steps_per_sec"].as_f64().unwrap() > 0.0 && r["bare_steps_per_sec"].as_f64().unwrap() > 0.0
         );
+        let ratio =
+            r["env_steps_per_sec"].as_f64().unwrap() / r["peer"]["env_steps_per_sec"].as_f64().unwrap();
+        assert!((r["vs_peer_env"].as_f64().unwrap() - ratio).abs() < 1e-9, "{r}");
     }
 }

@@ -9,6 +9,117 @@
 using rsa_detail::finite_n;
 using rsa_detail::MultiBody;
 
+// Joint-space constraint rows on one multibody. Bullet's joint motor and limit constraints
+// name the multibody as both body A and body B (B with a zero Jacobian), so every row computes
+// the multibody's response to a unit impulse twice; with no body B here (the other side is the
+// solver's fixed body) each row computes it once: the ant's 8 rotor rows cost half.
+class JointConstraint : public btMultiBodyConstraint {
+public:
+    JointConstraint(btMultiBody *body, int link, int rows, bool unilateral, int type)
+        : btMultiBodyConstraint(body, nullptr, link, -1, rows, unilateral, type) {}
+
+    void finalizeMultiDof() override {
+        allocateJacobiansMultiDof();
+        const int offset = 6 + m_bodyA->getLink(m_linkA).m_dofOffset;
+        // Row 0 measures +qdot, row 1 (limits only) -qdot.
+        for (int r = 0; r < m_numRows; ++r) jacobianA(r)[offset] = r == 0 ? 1 : -1;
+        m_numDofsFinalized = m_jacSizeBoth;
+    }
+
+    int getIslandIdA() const override {
+        if (const btMultiBodyLinkCollider *col = m_bodyA->getBaseCollider()) return col->getIslandTag();
+        for (int i = 0; i < m_bodyA->getNumLinks(); ++i) {
+            if (const btMultiBodyLinkCollider *col = m_bodyA->getLink(i).m_collider) return col->getIslandTag();
+        }
+        return -1;
+    }
+
+    int getIslandIdB() const override { return -1; }
+
+    void debugDraw(btIDebugDraw *) override {}
+
+protected:
+    // Appends row `r` with impulse bounds [lo, hi] aiming at joint-space velocity `desired`
+    // (along the row's sign); returns the row and writes the current row velocity to `rel_vel`.
+    btMultiBodySolverConstraint &add_row(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                                         const btContactSolverInfo &info, int r, btScalar lo, btScalar hi,
+                                         btScalar desired, btScalar &rel_vel) {
+        if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+        btMultiBodySolverConstraint &c = rows.expandNonInitializing();
+        c.m_orgConstraint = this;
+        c.m_orgDofIndex = r;
+        c.m_solverBodyIdA = data.m_fixedBodyId;
+        c.m_solverBodyIdB = data.m_fixedBodyId;
+        const btVector3 zero(0, 0, 0);
+        rel_vel = fillMultiBodyConstraint(c, data, jacobianA(r), nullptr, zero, zero, zero, zero, 0, info, lo, hi, true,
+                                          1, false, desired);
+        c.m_contactNormal1.setZero();
+        c.m_contactNormal2.setZero();
+        c.m_relpos1CrossNormal.setZero();
+        c.m_relpos2CrossNormal.setZero();
+        return c;
+    }
+};
+
+// Drives a joint's velocity to a target with a bounded impulse: the rotor of an armature joint
+// and the PD motor (targets set by apply_commands every physics step).
+class JointVelocityMotor : public JointConstraint {
+public:
+    JointVelocityMotor(btMultiBody *body, int link)
+        : JointConstraint(body, link, 1, false, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR) {}
+
+    void set(btScalar target_velocity, btScalar max_impulse) {
+        m_target = target_velocity;
+        m_maxAppliedImpulse = max_impulse;
+    }
+
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override {
+        btScalar rel_vel = 0;
+        add_row(rows, data, info, 0, -m_maxAppliedImpulse, m_maxAppliedImpulse, m_target, rel_vel);
+    }
+
+private:
+    btScalar m_target = 0;
+};
+
+// Joint limits with speculative rows. Bullet 3.24's btMultiBodyJointLimitConstraint creates a row
+// only once the joint is past its limit and, with split impulses on (the default), corrects the
+// position only beyond 0.04 rad, so a large torque drives a joint far through its limit (17
+// degrees at the ant's 150 N m, measured). Here a row exists whenever the joint can reach the
+// limit within about one step, allowing exactly the approach speed that closes the gap (as
+// Bullet's speculative contacts do); past the limit the same row adds an ERP position correction
+// (Featherstone bodies do not support split impulses).
+class SpeculativeJointLimit : public JointConstraint {
+public:
+    SpeculativeJointLimit(btMultiBody *body, int link, btScalar lower, btScalar upper)
+        : JointConstraint(body, link, 2, true, MULTIBODY_CONSTRAINT_LIMIT), m_lower(lower), m_upper(upper) {
+        m_maxAppliedImpulse = 1e4;
+    }
+
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override {
+        const btScalar q = m_bodyA->getJointPos(m_linkA);
+        const btScalar reach = 2 * btFabs(m_bodyA->getJointVel(m_linkA)) * info.m_timeStep + btScalar(0.02);
+        const btScalar gaps[2] = {q - m_lower, m_upper - q};
+        for (int r = 0; r < 2; ++r) {
+            const btScalar gap = gaps[r];
+            if (gap > reach) continue;
+            btScalar rel_vel = 0;
+            btMultiBodySolverConstraint &c = add_row(rows, data, info, r, 0, m_maxAppliedImpulse, 0, rel_vel);
+            // Approaching is allowed up to closing the gap this step; past the limit, push back.
+            btScalar velocity_error = -rel_vel;
+            if (gap > 0) velocity_error -= gap / info.m_timeStep;
+            const btScalar position_error = gap < 0 ? -gap * info.m_erp / info.m_timeStep : 0;
+            c.m_rhs = (position_error + velocity_error) * c.m_jacDiagABInv;
+            c.m_rhsPenetration = 0;
+        }
+    }
+
+private:
+    btScalar m_lower, m_upper;
+};
+
 namespace {
 
 constexpr btScalar kPi = btScalar(3.14159265358979323846);
@@ -141,6 +252,12 @@ btCollisionShape *make_shape(rsa_world *w, const rsa_mass_desc &d, const rsa_sha
     return raw;
 }
 
+// Whether a revolute joint's armature is a joint-space rotor (torque and passive joints with
+// armature > 0; see apply_commands). Target-driven joints (PD, position) add theirs to the link.
+bool rotor_joint(const rsa_link_desc &l) {
+    return (l.actuation == RSA_ACT_TORQUE || l.actuation == RSA_ACT_NONE) && l.armature > 0;
+}
+
 bool shape_range_ok(const rsa_mass_desc &d, int32_t n_shapes) {
     return d.shape_count >= 0 && d.shape_begin >= 0 && d.shape_begin + d.shape_count <= n_shapes;
 }
@@ -151,23 +268,48 @@ void refresh_transforms(MultiBody &m) {
 }
 
 // Applies the stored commands and joint damping for one physics step.
+//
+// Armature (MuJoCo's reflected rotor inertia A) of a torque or passive joint (rotor_joint) is
+// modelled in joint space as a rotor rigidly driving its joint: the rotor obeys
+// A w' = tau - damping w - tau_link, where tau_link is the torque it transmitted to the link in the
+// previous physics step (the motor's impulse / dt), and a velocity motor (kd 1, at most
+// `max_effort` N m) makes the joint follow the rotor's velocity.
+// Bullet has no joint-space armature; adding A to the link's own inertia instead made the whole
+// body's rotation rotor-dominated and the sequential-impulse solve of coupled joint limits
+// diverge (limits overshot by 17 degrees at 150 N m, measured). PD and position joints are
+// driven to a target instead: their armature is part of the link's inertia (the hand's light
+// fingers with an explicit PD and soft limits, no rows at all, need it for stability) and their
+// m.armature is 0, so they take the plain path below.
 void apply_commands(MultiBody &m, btScalar dt) {
     btMultiBody *mb = m.body.get();
     for (int32_t d = 0; d < m.dof(); ++d) {
         const int link = m.dof_link[d];
-        btScalar tau = -m.damping[d] * mb->getJointVel(link);
+        const btScalar qd = mb->getJointVel(link);
+        if (m.armature[d] > 0) {
+            btScalar tau = 0;
+            if (m.actuation[d] == RSA_ACT_TORQUE) tau = btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
+            btScalar w = qd + dt * (tau - m.damping[d] * qd - m.transmitted[d]) / m.armature[d];
+            // The rotor is the joint: it stops at the joint's limits too (so motor and limit agree).
+            if (m.limited[d]) {
+                const btScalar q = mb->getJointPos(link);
+                w = btClamped(w, (m.lower[d] - q) / dt, (m.upper[d] - q) / dt);
+            }
+            m.motor[d]->set(w, std::max(m.max_effort[d], btScalar(1)) * dt);
+            continue;
+        }
+        btScalar tau = -m.damping[d] * qd;
         if (m.actuation[d] == RSA_ACT_TORQUE) {
             tau += btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
         } else if (m.actuation[d] == RSA_ACT_PD) {
-            const btScalar q = mb->getJointPos(link), v = mb->getJointVel(link);
-            tau += btClamped(m.kp[d] * (m.command[d] - q) - m.kd[d] * v, -m.max_effort[d], m.max_effort[d]);
-            if (q < m.lower[d]) tau -= m.limit_k[d] * (q - m.lower[d]) + m.limit_c[d] * v;
-            else if (q > m.upper[d]) tau -= m.limit_k[d] * (q - m.upper[d]) + m.limit_c[d] * v;
+            // Explicit PD (no row) with soft limits; its armature is in the link's inertia.
+            const btScalar q = mb->getJointPos(link);
+            tau += btClamped(m.kp[d] * (m.command[d] - q) - m.kd[d] * qd, -m.max_effort[d], m.max_effort[d]);
+            if (q < m.lower[d]) tau -= m.limit_k[d] * (q - m.lower[d]) + m.limit_c[d] * qd;
+            else if (q > m.upper[d]) tau -= m.limit_k[d] * (q - m.upper[d]) + m.limit_c[d] * qd;
         } else if (m.actuation[d] == RSA_ACT_POSITION) {
-            btMultiBodyJointMotor *motor = m.motor[d];
-            motor->setPositionTarget(m.command[d], m.kp[d]);
-            motor->setVelocityTarget(0, m.kd[d]);
-            motor->setMaxAppliedImpulse(m.max_effort[d] * dt);
+            // Bullet's joint motor law: velocity target kp (target - q) / dt + (1 - kd) qdot.
+            const btScalar q = mb->getJointPos(link);
+            m.motor[d]->set(m.kp[d] * (m.command[d] - q) / dt + (1 - m.kd[d]) * qd, m.max_effort[d] * dt);
         }
         if (tau != 0) mb->addJointTorque(link, tau);
     }
@@ -202,6 +344,9 @@ void substeps_of(rsa_world *world, MultiBody &m, btScalar dt, int32_t substeps) 
     for (int32_t k = 0; k < substeps; ++k) {
         apply_commands(m, dt);
         world->world.stepSimulation(dt, 0, dt);
+        for (int32_t d = 0; d < m.dof(); ++d) {
+            if (m.armature[d] > 0) m.transmitted[d] = m.motor[d]->getAppliedImpulse(0) / dt;
+        }
     }
 }
 
@@ -239,6 +384,7 @@ rsa_world *rsa_world_new_multibody(rsa_real gx, rsa_real gy, rsa_real gz) {
     try {
         auto *w = new rsa_world(true);
         w->world.setGravity(btVector3(gx, gy, gz));
+
         return w;
     } catch (...) {
         return nullptr;
@@ -246,6 +392,18 @@ rsa_world *rsa_world_new_multibody(rsa_real gx, rsa_real gy, rsa_real gz) {
 }
 
 int32_t rsa_world_is_multibody(const rsa_world *world) { return world && world->mb_world ? 1 : 0; }
+
+int32_t rsa_world_set_solver(rsa_world *world, int32_t iterations, int32_t friction_directions) {
+    return guarded([&]() -> int32_t {
+        if (!world || friction_directions < 1 || friction_directions > 2) return RSA_ERR_BAD_ARG;
+        const int32_t code = rsa_world_set_solver_iterations(world, iterations);
+        if (code != RSA_OK) return code;
+        btContactSolverInfo &info = world->world.getSolverInfo();
+        if (friction_directions == 2) info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+        else info.m_solverMode &= ~SOLVER_USE_2_FRICTION_DIRECTIONS;
+        return RSA_OK;
+    });
+}
 
 int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc, int32_t *out_id) {
     return guarded([&]() -> int32_t {
@@ -282,9 +440,12 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
                 continue;
             }
             const btVector3 axis = quatRotate(parent_to_this, vec3(l.axis).normalized());
-            // Armature: a rotor about the joint axis, added to the link's inertia (exact when
-            // the axis is a principal axis of the link frame).
-            for (int k = 0; k < 3; ++k) inertia[k] += l.armature * axis[k] * axis[k];
+            if (!rotor_joint(l)) {
+                // Target-driven joints (PD, position): the armature is a rotor about the joint
+                // axis added to the link's inertia (exact when the axis is a principal axis of the
+                // link frame); it is what keeps the explicit PD stable on light links.
+                for (int k = 0; k < 3; ++k) inertia[k] += l.armature * axis[k] * axis[k];
+            }
             mb->setupRevolute(i, mass, inertia, l.parent, parent_to_this, axis, p2j, j2c, true);
             m->dof_link.push_back(i);
             m->actuation.push_back(l.actuation);
@@ -299,6 +460,9 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
             m->upper.push_back(l.has_limits ? l.upper : kPi);
             m->command.push_back(0);
             m->motor.push_back(nullptr);
+            m->armature.push_back(rotor_joint(l) ? l.armature : 0);
+            m->limited.push_back(l.has_limits != 0);
+            m->transmitted.push_back(0);
         }
         mb->finalizeMultiDof();
         mb->setBasePos(vec3(desc->base_pos));
@@ -347,14 +511,16 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
         for (int32_t i = 0; i < desc->n_links; ++i) {
             const rsa_link_desc &l = desc->links[i];
             if (l.joint != RSA_JOINT_REVOLUTE) continue;
-            if (l.has_limits && l.actuation != RSA_ACT_PD) {
-                m->constraints.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(mb, i, l.lower, l.upper));
+            // A rotor joint keeps its limits through the rotor (its velocity target never crosses
+            // them; see apply_commands) and a PD joint's limits are soft torques: neither gets rows.
+            if (l.has_limits && !rotor_joint(l) && l.actuation != RSA_ACT_PD) {
+                m->constraints.push_back(std::make_unique<SpeculativeJointLimit>(mb, i, l.lower, l.upper));
                 world->mb_world->addMultiBodyConstraint(m->constraints.back().get());
             }
         }
         for (int32_t d = 0; d < m->dof(); ++d) {
-            if (m->actuation[d] != RSA_ACT_POSITION) continue;
-            auto motor = std::make_unique<btMultiBodyJointMotor>(mb, m->dof_link[d], 0, 0);
+            if (m->actuation[d] != RSA_ACT_POSITION && !(m->armature[d] > 0)) continue;
+            auto motor = std::make_unique<JointVelocityMotor>(mb, m->dof_link[d]);
             m->motor[d] = motor.get();
             m->constraints.push_back(std::move(motor));
             world->mb_world->addMultiBodyConstraint(m->constraints.back().get());
@@ -411,6 +577,7 @@ int32_t rsa_multibody_set_state(rsa_world *world, int32_t mb, const rsa_real *s,
         b->setBaseOmega(vec3(vel + 3));
         for (int32_t d = 0; d < dof; ++d) b->setJointVel(m->dof_link[d], vel[6 + d]);
         b->clearConstraintForces();
+        std::fill(m->transmitted.begin(), m->transmitted.end(), btScalar(0));
         refresh_transforms(*m);
         for (auto &c : m->colliders) {
             if (c->getBroadphaseHandle()) {

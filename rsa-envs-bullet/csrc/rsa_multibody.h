@@ -49,7 +49,8 @@ enum rsa_actuation {
     RSA_ACT_NONE = 0,
     /** The command is a torque in N m, clamped to [-max_effort, max_effort]. */
     RSA_ACT_TORQUE = 1,
-    /** The command is a position target (rad) of a btMultiBodyJointMotor with gains kp, kd and
+    /** The command is a position target (rad) of a joint motor row with Bullet's motor law
+     *  (velocity target kp (target - q) / dt + (1 - kd) qdot) with gains kp, kd and
      *  at most max_effort N m (max impulse max_effort x dt per physics step). */
     RSA_ACT_POSITION = 2,
     /** The command is a position target (rad) of an explicit PD torque recomputed at every physics
@@ -108,7 +109,8 @@ typedef struct rsa_link_desc {
     rsa_real parent_to_joint[3];
     /** Vector from the joint pivot to this link's centre of mass, in this link's frame. */
     rsa_real joint_to_com[3];
-    /** Non-zero: the joint angle is held in [lower, upper] (rad) by a btMultiBodyJointLimitConstraint. */
+    /** Non-zero: the joint angle is held in [lower, upper] (rad) by speculative limit rows (or, for
+     *  rotor joints, by the rotor). */
     int32_t has_limits;
     /** Lower joint limit in rad. */
     rsa_real lower;
@@ -124,8 +126,11 @@ typedef struct rsa_link_desc {
     rsa_real kd;
     /** Viscous joint damping in N m s/rad: the torque -damping x qdot is added every physics step. */
     rsa_real damping;
-    /** Rotor inertia in kg m^2 added to the link's inertia about the joint axis (MuJoCo's
-     *  `armature`, approximated as part of the link). */
+    /** Rotor inertia in kg m^2 (MuJoCo's `armature`; 0 = none). Torque and passive joints: a
+     *  joint-space rotor obeying A w' = torque - damping w - (torque passed to the link), which a
+     *  velocity motor (at most max_effort N m, at least 1) makes the joint follow (limits held by
+     *  the rotor). RSA_ACT_PD and RSA_ACT_POSITION joints: added to the link's inertia about the
+     *  joint axis (no rows; the explicit PD needs it on light links). */
     rsa_real armature;
     /** RSA_ACT_PD with has_limits: stiffness of the soft limits in N m/rad. */
     rsa_real limit_stiffness;
@@ -185,6 +190,12 @@ rsa_world *rsa_world_new_multibody(rsa_real gx, rsa_real gy, rsa_real gz);
 
 /** 1 if the world was made by rsa_world_new_multibody, else 0. */
 int32_t rsa_world_is_multibody(const rsa_world *world);
+
+/** Sets the constraint solver's iterations per physics step (1..=1000; Bullet's default 10) and
+ *  the friction directions per contact point (1 = along the sliding velocity only, Bullet's
+ *  rigid-world default; 2 = two orthogonal directions, the multibody world's default).
+ *  The iterations alone: rsa_world_set_solver_iterations (rsa_bullet.h), which this calls. */
+int32_t rsa_world_set_solver(rsa_world *world, int32_t iterations, int32_t friction_directions);
 
 /** Adds a multibody to a multibody world (RSA_ERR_BAD_ARG in a rigid-only world); writes its id to `out_id`. RSA_ERR_BAD_ARG names no field:
  *  the Rust side validates descriptions before calling. */

@@ -1,9 +1,11 @@
 //! rsa-envs-bullet: the tasks of the paper on Debian's Bullet, through a small C++ shim.
 //!
 //! The point maze ([`PointMaze`], tasks `point-imaze` and `point-imaze-trap`) is built from a
-//! GR-style text map ([`MazeMap`] -> [`MazeLayout`]) into a Bullet [`World`]. All `unsafe` code lives
-//! in the private `ffi` module; everything else is safe Rust. The dexterous hand ([`HandReach`],
-//! [`HandManipulate`], tasks `hand-reach` and `hand-manipulate`) is a Featherstone multibody.
+//! GR-style text map ([`MazeMap`] -> [`MazeLayout`]) into a Bullet [`World`]. The ant ([`AntEnv`],
+//! tasks `ant-open` and `ant-open-trap`) is a Featherstone multibody in an open arena built by the
+//! same maze builder. The dexterous hand ([`HandReach`], [`HandManipulate`], tasks `hand-reach` and
+//! `hand-manipulate`) is a Featherstone multibody too. All `unsafe` code lives in the private `ffi`
+//! module; everything else is safe Rust.
 
 mod error;
 #[allow(unsafe_code)]
@@ -28,14 +30,20 @@ pub use hand::{
     random_configuration, random_rotation, random_yaw,
 };
 
-pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, build_scene};
+pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, add_static_maze, build_scene};
 pub use point_maze::{
     POINT_IMAZE, POINT_IMAZE_TRAP, PointMaze, PointMazeConfig, PointMazeFactory, PointMazeTrapConfig,
     point_maze_defaults, point_maze_tasks,
 };
+mod ant;
 mod bench;
 
+pub use ant::{
+    ANT_JOINTS, ANT_OPEN, ANT_OPEN_TRAP, ANT_STATE_DIM, AntConfig, AntEnv, AntFactory, AntOutline,
+    AntTrapConfig, MIN_PIT_DEPTH, ant_defaults, ant_tasks, leg_directions,
+};
+
 pub use bench::{
-    BenchOptions, EnvBenchReport, GR_POINT_MAZE_STEPS_PER_SEC, bench_env, bench_hand_manipulate,
-    bench_hand_reach,
+    BenchOptions, EnvBenchReport, GR_ANT_MAZE, GR_HAND_MANIPULATE, GR_HAND_REACH, GR_POINT_MAZE,
+    GR_POINT_MAZE_STEPS_PER_SEC, Peer, bench_ant_env, bench_env, bench_hand_manipulate, bench_hand_reach,
 };

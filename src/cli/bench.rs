@@ -2,8 +2,8 @@
 
 use clap::{Args, Subcommand};
 use rsa::envs::{
-    BenchOptions, HAND_MANIPULATE, HAND_REACH, HandManipulateConfig, HandReachConfig, bench_env,
-    bench_hand_manipulate, bench_hand_reach,
+    BenchOptions, HAND_MANIPULATE, HAND_REACH, HandManipulateConfig, HandReachConfig, bench_ant_env,
+    bench_env, bench_hand_manipulate, bench_hand_reach,
 };
 use rsa::plugins::Registry;
 
@@ -86,7 +86,8 @@ fn curriculum(registry: &Registry, a: &CurriculumArgs) -> Result<CurriculumRepor
 /// Arguments of `rsa bench env`.
 #[derive(Debug, Args)]
 pub struct EnvArgs {
-    /// Task (`point-imaze`, `point-imaze-trap`, `hand-reach`, `hand-manipulate`).
+    /// Task (`point-imaze`, `point-imaze-trap`, `ant-open`, `ant-open-trap`, `hand-reach`,
+    /// `hand-manipulate`).
     #[arg(long)]
     pub task: String,
     /// Env steps per timed run.
@@ -98,7 +99,8 @@ pub struct EnvArgs {
     /// Timed runs (medians are reported).
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
-    /// Override task parameters, as for `rsa render`: `--set hand.drive=\"bullet_motor\"`.
+    /// Override task parameters (keys of `[task]`, as for `rsa render`): `--set cell_size=2.0`,
+    /// `--set hand.drive=\"bullet_motor\"`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Print JSON.
@@ -160,6 +162,9 @@ pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
             } else if a.task == HAND_MANIPULATE {
                 let cfg: HandManipulateConfig = super::render::task_config(registry, &a.task, &a.set)?;
                 bench_hand_manipulate(&a.task, &cfg, &opts)
+            } else if super::render::is_ant_task(&a.task) {
+                let cfg = super::render::ant_config(registry, &a.task, &a.set)?;
+                bench_ant_env(&a.task, &cfg, &opts)
             } else {
                 let cfg = super::render::maze_config(registry, &a.task, &a.set)?;
                 bench_env(&a.task, &cfg, &opts)

@@ -54,7 +54,7 @@ pub enum Actuation {
     /// `kp (target - q) - kd qdot` clamped to `[-max, max]` and recomputed every physics step
     /// (MuJoCo's position actuator with joint damping; no constraint row, so several times cheaper
     /// than [`Actuation::Position`], but explicit: give the joint an armature for stability). With
-    /// limits, the range is soft: no limit constraint; beyond it the torque
+    /// limits, the range is soft: no limit row; beyond it the torque
     /// `-limit_stiffness (q - bound) - limit_damping qdot` is added, unclamped.
     Pd {
         /// Position gain in N m/rad.
@@ -68,7 +68,8 @@ pub enum Actuation {
         /// Soft-limit damping in N m s/rad.
         limit_damping: Real,
     },
-    /// The joint command is a position target in rad, tracked by a btMultiBodyJointMotor.
+    /// The joint command is a position target in rad, tracked by a joint motor row with Bullet's
+    /// `btMultiBodyJointMotor` law: velocity target `kp (target - q) / dt + (1 - kd) qdot`.
     Position {
         /// Position gain of Bullet's motor constraint (an ERP-like factor, typically in (0, 1]).
         kp: Real,
@@ -86,15 +87,18 @@ pub enum Joint {
     Revolute {
         /// Hinge axis in the PARENT frame (any length > 0).
         axis: [Real; 3],
-        /// Joint limits `(lower, upper)` in rad, held by a btMultiBodyJointLimitConstraint.
+        /// Joint limits `(lower, upper)` in rad, held by speculative limit rows (torque and passive
+        /// joints with armature: by their rotor, see `armature`; [`Actuation::Pd`]: soft limits).
         limits: Option<(Real, Real)>,
         /// How the joint is driven.
         actuation: Actuation,
         /// Viscous damping in N m s/rad (torque `-damping * qdot` every physics step).
         damping: Real,
-        /// Rotor inertia about the axis in kg m^2, added to the link's inertia (MuJoCo's
-        /// `armature`, approximated: exact in joint space only when the axis is a principal axis of
-        /// the link frame, and it also rotates with the link).
+        /// Rotor inertia in kg m^2 (MuJoCo's `armature`; 0 = none). Torque and passive joints: a
+        /// joint-space rotor `A w' = torque - damping w - (torque passed to the link)` that a
+        /// velocity motor (at most the torque bound, at least 1 N m) makes the joint follow.
+        /// [`Actuation::Pd`] and [`Actuation::Position`] joints: added to the link's inertia about
+        /// the joint axis (what keeps the explicit PD stable on light links; no extra row).
         armature: Real,
     },
     /// Welded to the parent: no coordinate.

@@ -14,8 +14,9 @@ pub enum HandDrive {
     /// at dt 0.002.
     #[default]
     PdTorque,
-    /// Bullet's `btMultiBodyJointMotor` constraint (`bullet_motor_kp`, `bullet_motor_kd`) and
-    /// hard `btMultiBodyJointLimitConstraint` limits: stiff, no steady-state error, but three
-    /// constraint rows per joint in the solver (about 9x slower, docs/bullet.md).
+    /// The layer's position motor ([`crate::Actuation::Position`]: a joint motor row with
+    /// `btMultiBodyJointMotor`'s law, `bullet_motor_kp`, `bullet_motor_kd`) and hard speculative
+    /// limit rows: stiff, no steady-state error, but constraint rows per joint in the solver
+    /// (about 3.7x slower than `pd_torque` on hand-reach, docs/benchmarks.md).
     BulletMotor,
 }

@@ -1,9 +1,10 @@
-//! Built-ins of rsa-envs-bullet: the point maze and dexterous hand tasks on Bullet physics.
+//! Built-ins of rsa-envs-bullet: the point maze, ant and dexterous hand tasks on Bullet physics.
 
-use rsa_core::EnvFactory;
+use rsa_core::{EnvError, EnvFactory};
 use rsa_envs_bullet::{
-    HAND_MANIPULATE, HAND_REACH, HandManipulateConfig, HandManipulateFactory, HandReachConfig,
-    HandReachFactory, POINT_IMAZE, POINT_IMAZE_TRAP, PointMazeConfig, PointMazeFactory, PointMazeTrapConfig,
+    ANT_OPEN, ANT_OPEN_TRAP, AntConfig, AntFactory, AntTrapConfig, HAND_MANIPULATE, HAND_REACH,
+    HandManipulateConfig, HandManipulateFactory, HandReachConfig, HandReachFactory, POINT_IMAZE,
+    POINT_IMAZE_TRAP, PointMazeConfig, PointMazeFactory, PointMazeTrapConfig,
 };
 
 use crate::{PluginConfig, PluginError, Registry};
@@ -14,6 +15,17 @@ impl PluginConfig for PointMazeConfig {
     }
 }
 impl PluginConfig for PointMazeTrapConfig {
+    fn validate(&self, section: &str) -> Result<(), PluginError> {
+        self.0.validate().map_err(|e| PluginError::build(section, e))
+    }
+}
+
+impl PluginConfig for AntConfig {
+    fn validate(&self, section: &str) -> Result<(), PluginError> {
+        AntConfig::validate(self).map_err(|e| PluginError::build(section, e))
+    }
+}
+impl PluginConfig for AntTrapConfig {
     fn validate(&self, section: &str) -> Result<(), PluginError> {
         self.0.validate().map_err(|e| PluginError::build(section, e))
     }
@@ -30,38 +42,44 @@ impl PluginConfig for HandManipulateConfig {
     }
 }
 
-fn factory(name: &str, cfg: PointMazeConfig) -> Result<Box<dyn EnvFactory>, PluginError> {
-    Ok(Box::new(PointMazeFactory::new(name, cfg).map_err(|e| PluginError::build(format!("task {name}"), e))?))
+/// Boxes a factory made for task `name`, naming the task in a build error.
+fn boxed<F: EnvFactory + 'static>(
+    name: &str,
+    made: Result<F, EnvError>,
+) -> Result<Box<dyn EnvFactory>, PluginError> {
+    Ok(Box::new(made.map_err(|e| PluginError::build(format!("task {name}"), e))?))
 }
 
 pub(super) fn register(r: &mut Registry) -> Result<(), PluginError> {
     r.add_task::<PointMazeConfig>(
         POINT_IMAZE,
         "Bullet sliding sphere in the 5x3 I-maze (reversible)",
-        |c| factory(POINT_IMAZE, c),
+        |c| boxed(POINT_IMAZE, PointMazeFactory::new(POINT_IMAZE, c)),
     )?;
     r.add_task::<PointMazeTrapConfig>(
         POINT_IMAZE_TRAP,
         "Bullet I-maze with two pits the sphere cannot leave (irreversible)",
-        |c| factory(POINT_IMAZE_TRAP, c.into_inner()),
+        |c| boxed(POINT_IMAZE_TRAP, PointMazeFactory::new(POINT_IMAZE_TRAP, c.into_inner())),
+    )?;
+    r.add_task::<AntConfig>(
+        ANT_OPEN,
+        "Bullet multibody ant (GR) in the open 5x3-cell arena (reversible)",
+        |c| boxed(ANT_OPEN, AntFactory::new(ANT_OPEN, c)),
+    )?;
+    r.add_task::<AntTrapConfig>(
+        ANT_OPEN_TRAP,
+        "Bullet ant in the open arena with two one-cell pits it cannot climb out of (irreversible)",
+        |c| boxed(ANT_OPEN_TRAP, AntFactory::new(ANT_OPEN_TRAP, c.into_inner())),
     )?;
     r.add_task::<HandReachConfig>(
         HAND_REACH,
         "Bullet 24-joint hand on a fixed wrist: fingertips to 15 goal coordinates (reversible)",
-        |c| {
-            let f = HandReachFactory::new(HAND_REACH, c)
-                .map_err(|e| PluginError::build(format!("task {HAND_REACH}"), e))?;
-            Ok(Box::new(f))
-        },
+        |c| boxed(HAND_REACH, HandReachFactory::new(HAND_REACH, c)),
     )?;
     r.add_task::<HandManipulateConfig>(
         HAND_MANIPULATE,
         "Bullet hand, palm up, turning a 5 cm cube (irreversible when the cube drops)",
-        |c| {
-            let f = HandManipulateFactory::new(HAND_MANIPULATE, c)
-                .map_err(|e| PluginError::build(format!("task {HAND_MANIPULATE}"), e))?;
-            Ok(Box::new(f))
-        },
+        |c| boxed(HAND_MANIPULATE, HandManipulateFactory::new(HAND_MANIPULATE, c)),
     )?;
     Ok(())
 }
