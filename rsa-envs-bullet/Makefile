@@ -19,3 +19,5 @@ bench:
 	cargo run --release -p rsa-envs-bullet --example bench_env -- ant-open 20000 5
 	cargo run --release -p rsa-envs-bullet --example bench_env -- ant-open 20000 5 2.0
 	cargo run --release -p rsa-envs-bullet --example bench_env -- ant-open-trap 20000 5 2.0
+	cargo run --release -p rsa-envs-bullet --example bench_env -- hand-reach 20000
+	cargo run --release -p rsa-envs-bullet --example bench_env -- hand-manipulate 20000

@@ -10,4 +10,5 @@ pub use rsa_models as models;
 pub use rsa_plugins as plugins;
 pub mod plot;
 pub mod render;
+pub mod render_hand;
 pub mod viz;

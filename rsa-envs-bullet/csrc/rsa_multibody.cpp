@@ -123,6 +123,9 @@ private:
 namespace {
 
 constexpr btScalar kPi = btScalar(3.14159265358979323846);
+// Broadphase filter group of the colliders of a multibody made without self-collision (above
+// Bullet's own groups, Default 1 .. Character 32); their mask excludes it.
+constexpr int kNoSelfCollisionGroup = 1 << 6;
 
 btVector3 vec3(const rsa_real *p) { return btVector3(p[0], p[1], p[2]); }
 btQuaternion quat(const rsa_real *p) { return btQuaternion(p[0], p[1], p[2], p[3]); }
@@ -249,6 +252,12 @@ btCollisionShape *make_shape(rsa_world *w, const rsa_mass_desc &d, const rsa_sha
     return raw;
 }
 
+// Whether a revolute joint's armature is a joint-space rotor (torque and passive joints with
+// armature > 0; see apply_commands). Target-driven joints (PD, position) add theirs to the link.
+bool rotor_joint(const rsa_link_desc &l) {
+    return (l.actuation == RSA_ACT_TORQUE || l.actuation == RSA_ACT_NONE) && l.armature > 0;
+}
+
 bool shape_range_ok(const rsa_mass_desc &d, int32_t n_shapes) {
     return d.shape_count >= 0 && d.shape_begin >= 0 && d.shape_begin + d.shape_count <= n_shapes;
 }
@@ -260,13 +269,17 @@ void refresh_transforms(MultiBody &m) {
 
 // Applies the stored commands and joint damping for one physics step.
 //
-// Armature (MuJoCo's reflected rotor inertia A, joint space only) is modelled as a rotor rigidly
-// driving its joint: the rotor obeys A w' = tau - damping w - tau_link, where tau_link is the
-// torque it transmitted to the link in the previous physics step (the motor's impulse / dt), and
-// a velocity motor (kd 1, at most `max_effort` N m) makes the joint follow the rotor's velocity.
+// Armature (MuJoCo's reflected rotor inertia A) of a torque or passive joint (rotor_joint) is
+// modelled in joint space as a rotor rigidly driving its joint: the rotor obeys
+// A w' = tau - damping w - tau_link, where tau_link is the torque it transmitted to the link in the
+// previous physics step (the motor's impulse / dt), and a velocity motor (kd 1, at most
+// `max_effort` N m) makes the joint follow the rotor's velocity.
 // Bullet has no joint-space armature; adding A to the link's own inertia instead made the whole
 // body's rotation rotor-dominated and the sequential-impulse solve of coupled joint limits
-// diverge (limits overshot by 17 degrees at 150 N m, measured).
+// diverge (limits overshot by 17 degrees at 150 N m, measured). PD and position joints are
+// driven to a target instead: their armature is part of the link's inertia (the hand's light
+// fingers with an explicit PD and soft limits, no rows at all, need it for stability) and their
+// m.armature is 0, so they take the plain path below.
 void apply_commands(MultiBody &m, btScalar dt) {
     btMultiBody *mb = m.body.get();
     for (int32_t d = 0; d < m.dof(); ++d) {
@@ -287,6 +300,12 @@ void apply_commands(MultiBody &m, btScalar dt) {
         btScalar tau = -m.damping[d] * qd;
         if (m.actuation[d] == RSA_ACT_TORQUE) {
             tau += btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
+        } else if (m.actuation[d] == RSA_ACT_PD) {
+            // Explicit PD (no row) with soft limits; its armature is in the link's inertia.
+            const btScalar q = mb->getJointPos(link);
+            tau += btClamped(m.kp[d] * (m.command[d] - q) - m.kd[d] * qd, -m.max_effort[d], m.max_effort[d]);
+            if (q < m.lower[d]) tau -= m.limit_k[d] * (q - m.lower[d]) + m.limit_c[d] * qd;
+            else if (q > m.upper[d]) tau -= m.limit_k[d] * (q - m.upper[d]) + m.limit_c[d] * qd;
         } else if (m.actuation[d] == RSA_ACT_POSITION) {
             // Bullet's joint motor law: velocity target kp (target - q) / dt + (1 - kd) qdot.
             const btScalar q = mb->getJointPos(link);
@@ -348,7 +367,7 @@ bool valid_link_desc(const rsa_link_desc &l, int32_t index, int32_t n_shapes) {
     if (l.joint == RSA_JOINT_REVOLUTE) {
         if (vec3(l.axis).length2() < btScalar(1e-12)) return false;
         if (l.has_limits && !(std::isfinite(l.lower) && std::isfinite(l.upper) && l.lower <= l.upper)) return false;
-        if (l.actuation < RSA_ACT_NONE || l.actuation > RSA_ACT_POSITION) return false;
+        if (l.actuation < RSA_ACT_NONE || l.actuation > RSA_ACT_PD) return false;
         const rsa_real gains[5] = {l.max_effort, l.kp, l.kd, l.damping, l.armature};
         for (rsa_real g : gains) {
             if (!std::isfinite(g) || g < 0) return false;
@@ -376,10 +395,10 @@ int32_t rsa_world_is_multibody(const rsa_world *world) { return world && world->
 
 int32_t rsa_world_set_solver(rsa_world *world, int32_t iterations, int32_t friction_directions) {
     return guarded([&]() -> int32_t {
-        if (!world || iterations < 1 || iterations > 1000 || friction_directions < 1 || friction_directions > 2)
-            return RSA_ERR_BAD_ARG;
+        if (!world || friction_directions < 1 || friction_directions > 2) return RSA_ERR_BAD_ARG;
+        const int32_t code = rsa_world_set_solver_iterations(world, iterations);
+        if (code != RSA_OK) return code;
         btContactSolverInfo &info = world->world.getSolverInfo();
-        info.m_numIterations = iterations;
         if (friction_directions == 2) info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
         else info.m_solverMode &= ~SOLVER_USE_2_FRICTION_DIRECTIONS;
         return RSA_OK;
@@ -421,6 +440,12 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
                 continue;
             }
             const btVector3 axis = quatRotate(parent_to_this, vec3(l.axis).normalized());
+            if (!rotor_joint(l)) {
+                // Target-driven joints (PD, position): the armature is a rotor about the joint
+                // axis added to the link's inertia (exact when the axis is a principal axis of the
+                // link frame); it is what keeps the explicit PD stable on light links.
+                for (int k = 0; k < 3; ++k) inertia[k] += l.armature * axis[k] * axis[k];
+            }
             mb->setupRevolute(i, mass, inertia, l.parent, parent_to_this, axis, p2j, j2c, true);
             m->dof_link.push_back(i);
             m->actuation.push_back(l.actuation);
@@ -428,11 +453,14 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
             m->kp.push_back(l.kp);
             m->kd.push_back(l.kd);
             m->damping.push_back(l.damping);
+            const bool soft = l.actuation == RSA_ACT_PD && l.has_limits;
+            m->limit_k.push_back(soft ? l.limit_stiffness : 0);
+            m->limit_c.push_back(soft ? l.limit_damping : 0);
             m->lower.push_back(l.has_limits ? l.lower : -kPi);
             m->upper.push_back(l.has_limits ? l.upper : kPi);
             m->command.push_back(0);
             m->motor.push_back(nullptr);
-            m->armature.push_back(l.actuation == RSA_ACT_POSITION ? 0 : l.armature);
+            m->armature.push_back(rotor_joint(l) ? l.armature : 0);
             m->limited.push_back(l.has_limits != 0);
             m->transmitted.push_back(0);
         }
@@ -447,7 +475,7 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
         for (int32_t d = 0; d < m->dof(); ++d) {
             const btScalar q0 = btClamped(btScalar(0), m->lower[d], m->upper[d]);
             mb->setJointPos(m->dof_link[d], q0);
-            m->command[d] = m->actuation[d] == RSA_ACT_POSITION ? q0 : 0;
+            m->command[d] = (m->actuation[d] == RSA_ACT_POSITION || m->actuation[d] == RSA_ACT_PD) ? q0 : 0;
         }
         world->mb_world->addMultiBody(mb);
         auto add_collider = [&](int32_t link, const rsa_mass_desc &body) {
@@ -468,8 +496,13 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
             col->setActivationState(DISABLE_DEACTIVATION);
             if (link == -1) mb->setBaseCollider(col.get());
             else mb->getLink(link).m_collider = col.get();
-            const int mask = collides ? int(btBroadphaseProxy::AllFilter) : 0;
-            world->world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter, mask);
+            // Without self-collision the links get a group of their own that their mask excludes:
+            // overlapping neighbours then make no broadphase pairs at all (about 15% of a hand's step).
+            const bool own_group = desc->self_collision == 0;
+            const int group = own_group ? kNoSelfCollisionGroup : int(btBroadphaseProxy::DefaultFilter);
+            const int all = int(btBroadphaseProxy::AllFilter);
+            const int mask = !collides ? 0 : own_group ? (all & ~kNoSelfCollisionGroup) : all;
+            world->world.addCollisionObject(col.get(), group, mask);
             m->colliders.push_back(std::move(col));
             m->collides.push_back(collides);
         };
@@ -478,10 +511,9 @@ int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc
         for (int32_t i = 0; i < desc->n_links; ++i) {
             const rsa_link_desc &l = desc->links[i];
             if (l.joint != RSA_JOINT_REVOLUTE) continue;
-            // A rotor-driven joint (armature > 0) keeps its limits through the rotor (its velocity
-            // target never crosses them; see apply_commands): no separate limit rows to solve.
-            const bool rotor = l.actuation != RSA_ACT_POSITION && l.armature > 0;
-            if (l.has_limits && !rotor) {
+            // A rotor joint keeps its limits through the rotor (its velocity target never crosses
+            // them; see apply_commands) and a PD joint's limits are soft torques: neither gets rows.
+            if (l.has_limits && !rotor_joint(l) && l.actuation != RSA_ACT_PD) {
                 m->constraints.push_back(std::make_unique<SpeculativeJointLimit>(mb, i, l.lower, l.upper));
                 world->mb_world->addMultiBodyConstraint(m->constraints.back().get());
             }
@@ -656,7 +688,7 @@ int32_t rsa_multibody_bench_bare(rsa_world *world, int32_t mb, rsa_real dt, int3
         for (int64_t i = 0; i < n_steps; ++i) {
             for (int32_t d = 0; d < m->dof(); ++d) {
                 const btScalar u = next_unit();
-                if (m->actuation[d] == RSA_ACT_POSITION) {
+                if (m->actuation[d] == RSA_ACT_POSITION || m->actuation[d] == RSA_ACT_PD) {
                     m->command[d] = m->lower[d] + (u + 1) / 2 * (m->upper[d] - m->lower[d]);
                 } else {
                     m->command[d] = u * m->max_effort[d];

@@ -52,7 +52,13 @@ enum rsa_actuation {
     /** The command is a position target (rad) of a joint motor row with Bullet's motor law
      *  (velocity target kp (target - q) / dt + (1 - kd) qdot) with gains kp, kd and
      *  at most max_effort N m (max impulse max_effort x dt per physics step). */
-    RSA_ACT_POSITION = 2
+    RSA_ACT_POSITION = 2,
+    /** The command is a position target (rad) of an explicit PD torque recomputed at every physics
+     *  step: kp (target - q) - kd qdot (kp in N m/rad, kd in N m s/rad), clamped to
+     *  [-max_effort, max_effort] (MuJoCo's position actuator with joint damping; no constraint row).
+     *  With has_limits the range is soft: no limit constraint is made, and beyond the range the
+     *  unclamped torque -limit_stiffness (q - bound) - limit_damping qdot is added. */
+    RSA_ACT_PD = 3
 };
 
 /** One collision shape of a body, placed in the body's frame. */
@@ -120,11 +126,16 @@ typedef struct rsa_link_desc {
     rsa_real kd;
     /** Viscous joint damping in N m s/rad: the torque -damping x qdot is added every physics step. */
     rsa_real damping;
-    /** Rotor inertia in kg m^2 in joint space (MuJoCo's `armature`) for torque and passive
-     *  joints: a rotor obeying A w' = torque - damping w - (torque passed to the link), which a
-     *  velocity motor (at most max_effort N m, at least 1) makes the joint follow. 0 = none;
-     *  ignored by PD joints. */
+    /** Rotor inertia in kg m^2 (MuJoCo's `armature`; 0 = none). Torque and passive joints: a
+     *  joint-space rotor obeying A w' = torque - damping w - (torque passed to the link), which a
+     *  velocity motor (at most max_effort N m, at least 1) makes the joint follow (limits held by
+     *  the rotor). RSA_ACT_PD and RSA_ACT_POSITION joints: added to the link's inertia about the
+     *  joint axis (no rows; the explicit PD needs it on light links). */
     rsa_real armature;
+    /** RSA_ACT_PD with has_limits: stiffness of the soft limits in N m/rad. */
+    rsa_real limit_stiffness;
+    /** RSA_ACT_PD with has_limits: damping of the soft limits in N m s/rad. */
+    rsa_real limit_damping;
 } rsa_link_desc;
 
 /** A whole multibody. */
@@ -137,7 +148,9 @@ typedef struct rsa_multibody_desc {
     rsa_real base_pos[3];
     /** Initial base orientation (world, x y z w). */
     rsa_real base_rot[4];
-    /** Non-zero: non-adjacent links of this multibody collide with each other (adjacent never do). */
+    /** Non-zero: non-adjacent links of this multibody collide with each other (adjacent never do).
+     *  Zero: its colliders are kept out of each other's broadphase pairs (a filter group of their
+     *  own), so they also never collide with another multibody made without self-collision. */
     int32_t self_collision;
     /** Linear damping of the multibody (Bullet's default is 0.04; 0 = none). */
     rsa_real linear_damping;
@@ -180,7 +193,8 @@ int32_t rsa_world_is_multibody(const rsa_world *world);
 
 /** Sets the constraint solver's iterations per physics step (1..=1000; Bullet's default 10) and
  *  the friction directions per contact point (1 = along the sliding velocity only, Bullet's
- *  rigid-world default; 2 = two orthogonal directions, the multibody world's default). */
+ *  rigid-world default; 2 = two orthogonal directions, the multibody world's default).
+ *  The iterations alone: rsa_world_set_solver_iterations (rsa_bullet.h), which this calls. */
 int32_t rsa_world_set_solver(rsa_world *world, int32_t iterations, int32_t friction_directions);
 
 /** Adds a multibody to a multibody world (RSA_ERR_BAD_ARG in a rigid-only world); writes its id to `out_id`. RSA_ERR_BAD_ARG names no field:

@@ -78,11 +78,14 @@ struct MultiBody {
     std::vector<btScalar> kp;
     std::vector<btScalar> kd;
     std::vector<btScalar> damping;
+    // Soft-limit gains of RSA_ACT_PD joints with limits (0 otherwise).
+    std::vector<btScalar> limit_k;
+    std::vector<btScalar> limit_c;
     std::vector<btScalar> lower;
     std::vector<btScalar> upper;
     std::vector<btScalar> command;
     std::vector<JointVelocityMotor *> motor;
-    // Rotor inertia (0 = none; PD joints ignore it) and the torque the rotor transmitted to the
+    // Rotor inertia of rotor joints (0 = none; PD and position joints add theirs to the link) and the torque the rotor transmitted to the
     // link in the last physics step (see apply_commands in rsa_multibody.cpp).
     std::vector<btScalar> armature;
     std::vector<btScalar> transmitted;

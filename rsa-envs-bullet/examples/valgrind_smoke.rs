@@ -1,4 +1,4 @@
-//! A short run of the point maze and ant tasks for valgrind: builds, steps, resets, fails and
+//! A short run of the point maze, ant and hand tasks for valgrind: builds, steps, resets, fails and
 //! frees worlds (rigid-only and multibody).
 //!
 //! `cargo build --release -p rsa-envs-bullet --example valgrind_smoke && valgrind --error-exitcode=1
@@ -6,8 +6,9 @@
 
 use rsa_core::{EnvFactory, stream, uniform};
 use rsa_envs_bullet::{
-    AntConfig, AntFactory, BodyDesc, BodyId, BoxDesc, IDENTITY_ROT, Joint, LinkDesc, Mass, MultiBodyDesc,
-    PointMazeConfig, PointMazeFactory, ShapeDesc, World,
+    AntConfig, AntFactory, BodyDesc, BodyId, BoxDesc, HandManipulateConfig, HandManipulateFactory,
+    HandReachConfig, HandReachFactory, IDENTITY_ROT, Joint, LinkDesc, Mass, MultiBodyDesc, PointMazeConfig,
+    PointMazeFactory, ShapeDesc, World,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -45,6 +46,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let mut events = Vec::new();
         env.drain_events(&mut events);
+        a[0] = f32::NAN;
+        assert!(env.step(&a).is_err());
+    }
+    // The hand (explicit PD joints with soft limits, no self-collision pairs), with and without the cube.
+    let hands: [Box<dyn EnvFactory>; 2] = [
+        Box::new(HandReachFactory::new("hand-reach", HandReachConfig::default())?),
+        Box::new(HandManipulateFactory::new("hand-manipulate", HandManipulateConfig::default())?),
+    ];
+    for factory in &hands {
+        let mut rng = stream(3, "hand");
+        let mut env = factory.make(0)?;
+        let mut a = vec![0.0f32; factory.spec().action_dim];
+        for t in 0..40 {
+            a.iter_mut().for_each(|v| *v = uniform(&mut rng, -1.0, 1.0));
+            if env.step(&a).is_err() || env.is_irreversible() || t % 20 == 19 {
+                env.manual_reset(&mut rng)?;
+            }
+            steps += 1;
+        }
         a[0] = f32::NAN;
         assert!(env.step(&a).is_err());
     }

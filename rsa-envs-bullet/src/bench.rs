@@ -1,9 +1,12 @@
 //! `rsa bench env`: env steps per second with random actions beside the bare Bullet step rate and
 //! the Python/MuJoCo peer's figures.
 
-use crate::{AntConfig, AntFactory, PointMazeConfig, PointMazeFactory, Real};
+use crate::{
+    AntConfig, AntFactory, HandManipulateConfig, HandManipulateFactory, HandReachConfig, HandReachFactory,
+    PointMazeConfig, PointMazeFactory, Real,
+};
 use rand::RngExt;
-use rsa_core::{EnvError, EnvFactory};
+use rsa_core::{Env, EnvError, EnvFactory};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -81,6 +84,14 @@ pub const GR_POINT_MAZE: Peer =
 pub const GR_ANT_MAZE: Peer =
     Peer { name: "GR AntMaze_Open-v5", env_steps_per_sec: 3_169.0, bare_steps_per_sec: 1e6 / 265.0 };
 
+/// GR HandReach-v3: 1,304 env steps/s, bare MuJoCo 420 us per env step.
+pub const GR_HAND_REACH: Peer =
+    Peer { name: "GR HandReach-v3", env_steps_per_sec: 1_304.0, bare_steps_per_sec: 1e6 / 420.0 };
+
+/// GR HandManipulateBlock-v1: 845 env steps/s, bare MuJoCo 640 us per env step.
+pub const GR_HAND_MANIPULATE: Peer =
+    Peer { name: "GR HandManipulateBlock-v1", env_steps_per_sec: 845.0, bare_steps_per_sec: 1e6 / 640.0 };
+
 /// Gymnasium-Robotics PointMaze_UMaze-v3 env steps/s on this machine kind (../shared/PEERS.md).
 pub const GR_POINT_MAZE_STEPS_PER_SEC: f64 = GR_POINT_MAZE.env_steps_per_sec;
 
@@ -109,6 +120,39 @@ pub fn bench_ant_env(name: &str, cfg: &AntConfig, opts: &BenchOptions) -> Result
     measure(name, &factory, bare, opts, (cfg.frame_skip, cfg.dt), GR_ANT_MAZE)
 }
 
+/// Measures HandReach task `name` built from `cfg` as [`bench_env`] does (`opts.frame_skip`
+/// overrides `hand.substeps`; the bare loop steps the hand multibody in C++ with random joint
+/// targets). Single-threaded.
+pub fn bench_hand_reach(
+    name: &str,
+    cfg: &HandReachConfig,
+    opts: &BenchOptions,
+) -> Result<EnvBenchReport, EnvError> {
+    let mut cfg = cfg.clone();
+    if let Some(k) = opts.frame_skip {
+        cfg.hand.substeps = k;
+    }
+    let factory = HandReachFactory::new(name, cfg.clone())?;
+    let bare = |rep: u64| factory.make_reach()?.bench_bare(opts.steps, opts.seed.wrapping_add(rep));
+    measure(name, &factory, bare, opts, (cfg.hand.substeps, cfg.hand.dt), GR_HAND_REACH)
+}
+
+/// Measures HandManipulate task `name` built from `cfg` as [`bench_hand_reach`] does (the bare
+/// loop steps the same scene: hand, cube, floor). Single-threaded.
+pub fn bench_hand_manipulate(
+    name: &str,
+    cfg: &HandManipulateConfig,
+    opts: &BenchOptions,
+) -> Result<EnvBenchReport, EnvError> {
+    let mut cfg = cfg.clone();
+    if let Some(k) = opts.frame_skip {
+        cfg.hand.substeps = k;
+    }
+    let factory = HandManipulateFactory::new(name, cfg.clone())?;
+    let bare = |rep: u64| factory.make_manipulate()?.bench_bare(opts.steps, opts.seed.wrapping_add(rep));
+    measure(name, &factory, bare, opts, (cfg.hand.substeps, cfg.hand.dt), GR_HAND_MANIPULATE)
+}
+
 /// The shared timing loop: env runs through `dyn Env` (uniform random actions, a manual reset
 /// whenever irreversible or blown up), alternating with `bare(rep)` runs; medians.
 fn measure(
@@ -134,6 +178,7 @@ fn measure(
                 *a = rng.random_range(-1.0..=1.0);
             }
             let stepped = env.step(&action);
+            // A blow-up is recovered as the supervisor does: a counted manual reset.
             if matches!(stepped, Err(EnvError::PhysicsBlowUp { .. })) || env.is_irreversible() {
                 env.manual_reset(&mut rng)?;
                 manual_resets += 1;
@@ -144,13 +189,7 @@ fn measure(
         env_secs.push(t0.elapsed().as_secs_f64());
         bare_secs.push(bare(rep as u64)?);
     }
-    let mut env = factory.make(opts.seed)?;
-    let mut rng = rsa_core::stream(opts.seed, "bench-reset");
-    let t0 = Instant::now();
-    for _ in 0..RESETS_TIMED {
-        env.manual_reset(&mut rng)?;
-    }
-    let reset_us = 1e6 * t0.elapsed().as_secs_f64() / RESETS_TIMED as f64;
+    let reset_us = time_resets(factory.make(opts.seed)?.as_mut(), opts.seed);
     let env_s = median(&mut env_secs);
     let bare_s = median(&mut bare_secs);
     let n = opts.steps.max(1) as f64;
@@ -171,6 +210,19 @@ fn measure(
         vs_peer_env: n / env_s / peer.env_steps_per_sec,
         vs_peer_bare: n / env_s / peer.bare_steps_per_sec,
     })
+}
+
+/// Microseconds per successful `manual_reset` over [`RESETS_TIMED`] attempts.
+fn time_resets(env: &mut dyn Env, seed: u64) -> f64 {
+    let mut rng = rsa_core::stream(seed, "bench-reset");
+    let t0 = Instant::now();
+    let mut done = 0u32;
+    for _ in 0..RESETS_TIMED {
+        if env.manual_reset(&mut rng).is_ok() {
+            done += 1;
+        }
+    }
+    1e6 * t0.elapsed().as_secs_f64() / f64::from(done.max(1))
 }
 
 /// Manual resets timed for [`EnvBenchReport::reset_us`].
@@ -237,5 +289,17 @@ mod tests {
         assert_eq!((r.frame_skip, r.peer), (5, GR_ANT_MAZE));
         assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0);
         assert!((r.vs_peer_env * GR_ANT_MAZE.env_steps_per_sec - r.env_steps_per_sec).abs() < 1e-6);
+    }
+
+    #[test]
+    fn hand_benches_report_their_peer_and_substeps() {
+        let opts = BenchOptions { steps: 50, frame_skip: Some(4), repeats: 1, seed: 1 };
+        let r = bench_hand_reach("hand-reach", &HandReachConfig::default(), &opts).expect("reach");
+        assert_eq!((r.frame_skip, r.peer, r.dt), (4, GR_HAND_REACH, 0.002));
+        assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0 && r.reset_us > 0.0);
+        let r = bench_hand_manipulate("hand-manipulate", &HandManipulateConfig::default(), &opts)
+            .expect("manipulate");
+        assert_eq!(r.peer, GR_HAND_MANIPULATE);
+        assert!(r.to_string().contains("HandManipulateBlock-v1"));
     }
 }

@@ -1,10 +1,11 @@
 //! rsa-envs-bullet: the tasks of the paper on Debian's Bullet, through a small C++ shim.
 //!
-//! The ant ([`AntEnv`], tasks `ant-open` and `ant-open-trap`) is a Featherstone multibody in an
-//! open arena built by the same maze builder. The point maze ([`PointMaze`], tasks `point-imaze`
-//! and `point-imaze-trap`) is built from a
-//! GR-style text map ([`MazeMap`] -> [`MazeLayout`]) into a Bullet [`World`]. All `unsafe` code lives
-//! in the private `ffi` module; everything else is safe Rust.
+//! The point maze ([`PointMaze`], tasks `point-imaze` and `point-imaze-trap`) is built from a
+//! GR-style text map ([`MazeMap`] -> [`MazeLayout`]) into a Bullet [`World`]. The ant ([`AntEnv`],
+//! tasks `ant-open` and `ant-open-trap`) is a Featherstone multibody in an open arena built by the
+//! same maze builder. The dexterous hand ([`HandReach`], [`HandManipulate`], tasks `hand-reach` and
+//! `hand-manipulate`) is a Featherstone multibody too. All `unsafe` code lives in the private `ffi`
+//! module; everything else is safe Rust.
 
 mod error;
 #[allow(unsafe_code)]
@@ -16,8 +17,18 @@ pub use ffi::{
     Mass, MultiBodyDesc, MultiBodyId, MultiBodyState, PointParams, Real, Shape, ShapeDesc, SphereDesc,
     Status, World, real_to_f32,
 };
+mod hand;
 mod maze;
 mod point_maze;
+
+pub use hand::{
+    Actuator, Fingertip, Frame, GoalMode, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HAND_MANIPULATE,
+    HAND_MANIPULATE_STATE_DIM, HAND_REACH, HAND_REACH_STATE_DIM, HandConfig, HandDrive, HandJoint,
+    HandManipulate, HandManipulateConfig, HandManipulateFactory, HandModel, HandReach, HandReachConfig,
+    HandReachFactory, HandScene, LinkShape, MANIPULATE_INITIAL_POSE, Quat, REACH_INITIAL_POSE, SceneBox,
+    SceneSegment, Vec3, cube_goal, fingertips, link_frames, palm_face_lowest_z, palm_frame, perturbed_pose,
+    random_configuration, random_rotation, random_yaw,
+};
 
 pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, add_static_maze, build_scene};
 pub use point_maze::{
@@ -33,6 +44,6 @@ pub use ant::{
 };
 
 pub use bench::{
-    BenchOptions, EnvBenchReport, GR_ANT_MAZE, GR_POINT_MAZE, GR_POINT_MAZE_STEPS_PER_SEC, Peer,
-    bench_ant_env, bench_env,
+    BenchOptions, EnvBenchReport, GR_ANT_MAZE, GR_HAND_MANIPULATE, GR_HAND_REACH, GR_POINT_MAZE,
+    GR_POINT_MAZE_STEPS_PER_SEC, Peer, bench_ant_env, bench_env, bench_hand_manipulate, bench_hand_reach,
 };

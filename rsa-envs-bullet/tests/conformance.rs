@@ -23,6 +23,22 @@ fn point_imaze_trap_passes_check_env() {
 }
 
 #[test]
+fn hand_tasks_pass_check_env() {
+    use rsa_envs_bullet::{
+        GoalMode, HandManipulateConfig, HandManipulateFactory, HandReachConfig, HandReachFactory,
+    };
+    let f = HandReachFactory::new("hand-reach", HandReachConfig::default()).expect("reach");
+    check_env(&f, &EnvCheck { steps: 600, ..EnvCheck::default() })
+        .unwrap_or_else(|e| panic!("hand-reach: {e}"));
+    for mode in [GoalMode::RotateZ, GoalMode::RotateXyz, GoalMode::Full] {
+        let cfg = HandManipulateConfig { goal_mode: mode, ..HandManipulateConfig::default() };
+        let f = HandManipulateFactory::new("hand-manipulate", cfg).expect("manipulate");
+        check_env(&f, &EnvCheck { steps: 600, ..EnvCheck::default() })
+            .unwrap_or_else(|e| panic!("hand-manipulate {mode:?}: {e}"));
+    }
+}
+
+#[test]
 fn ant_tasks_pass_check_env() {
     use rsa_envs_bullet::{AntConfig, AntFactory};
     for (name, cfg) in [("ant-open", AntConfig::default()), ("ant-open-trap", AntConfig::trap_default())] {

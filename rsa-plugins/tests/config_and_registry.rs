@@ -192,6 +192,47 @@ fn custom_explorer_is_built_from_toml_and_called() {
 }
 
 #[test]
+fn hand_tasks_are_built_from_toml_with_nested_hand_fields() {
+    let text = SMALL.replacen(
+        "[task]\nkind = \"toy-room\"",
+        "[task]\nkind = \"hand-manipulate\"\ngoal_mode = \"full\"\n[task.hand]\nsubsteps = 10",
+        1,
+    );
+    assert_ne!(text, SMALL, "the SMALL config names its task as expected");
+    let cfg = load(&text, &[]).unwrap();
+    let reg = Registry::with_builtins();
+    let f = reg.build_task(&cfg.task).unwrap();
+    let spec = f.spec();
+    assert_eq!((spec.state_dim, spec.goal_dim, spec.action_dim), (61, 7, 20));
+    assert_eq!(spec.success, rsa_core::SuccessCriterion::Pose { pos_eps: Some(0.01), rot_eps: 0.1 });
+    let hand = cfg.task.params["hand"].as_table().unwrap();
+    assert_eq!(hand["substeps"].as_integer(), Some(10));
+    let err = load(&text.replace("substeps = 10", "substep = 10"), &[]).unwrap_err().to_string();
+    assert!(err.contains("substep"), "{err}");
+    let reach = load(&SMALL.replacen("kind = \"toy-room\"", "kind = \"hand-reach\"", 1), &[]).unwrap();
+    let f = reg.build_task(&reach.task).unwrap();
+    assert_eq!((f.spec().state_dim, f.spec().goal_dim), (63, 15));
+    assert!(!f.spec().has_irreversible_states);
+}
+
+#[test]
+fn a_nested_table_of_another_enum_variant_replaces_the_default() {
+    let mut base: toml::Table =
+        toml::from_str("features = { kind = \"rbf_grid\", centres = [5, 3], sigma = 0.6 }\nl2 = 1.0")
+            .unwrap();
+    let over: toml::Table =
+        toml::from_str("features = { kind = \"random_fourier\", n_features = 8 }").unwrap();
+    rsa_plugins::merge_tables(&mut base, &over);
+    let f = base["features"].as_table().unwrap();
+    assert_eq!(f.len(), 2, "{f:?}");
+    assert_eq!(base["l2"].as_float(), Some(1.0));
+    let same: toml::Table =
+        toml::from_str("features = { kind = \"random_fourier\", lengthscale = 0.5 }").unwrap();
+    rsa_plugins::merge_tables(&mut base, &same);
+    assert_eq!(base["features"].as_table().unwrap().len(), 3, "same variant: fields merge");
+}
+
+#[test]
 fn ant_tasks_resolve_from_toml_with_their_own_defaults() {
     let reg = Registry::with_builtins();
     for (kind, pits) in [("ant-open", 0), ("ant-open-trap", 2)] {

@@ -1,7 +1,10 @@
 //! `rsa bench`: env, linear-model and learner throughput, as text or JSON.
 
 use clap::{Args, Subcommand};
-use rsa::envs::{BenchOptions, bench_ant_env, bench_env};
+use rsa::envs::{
+    BenchOptions, HAND_MANIPULATE, HAND_REACH, HandManipulateConfig, HandReachConfig, bench_ant_env,
+    bench_env, bench_hand_manipulate, bench_hand_reach,
+};
 use rsa::plugins::Registry;
 
 use super::CliError;
@@ -83,19 +86,21 @@ fn curriculum(registry: &Registry, a: &CurriculumArgs) -> Result<CurriculumRepor
 /// Arguments of `rsa bench env`.
 #[derive(Debug, Args)]
 pub struct EnvArgs {
-    /// Task (`point-imaze`, `point-imaze-trap`, `ant-open`, `ant-open-trap`).
+    /// Task (`point-imaze`, `point-imaze-trap`, `ant-open`, `ant-open-trap`, `hand-reach`,
+    /// `hand-manipulate`).
     #[arg(long)]
     pub task: String,
     /// Env steps per timed run.
     #[arg(long, default_value_t = 200_000)]
     pub steps: u64,
-    /// Physics steps per env step (default: the task's).
+    /// Physics steps per env step (default: the task's; the hand's `hand.substeps`).
     #[arg(long)]
     pub frame_skip: Option<u32>,
     /// Timed runs (medians are reported).
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
-    /// Override task parameters: `--set cell_size=2.0` (keys of `[task]`).
+    /// Override task parameters (keys of `[task]`, as for `rsa render`): `--set cell_size=2.0`,
+    /// `--set hand.drive=\"bullet_motor\"`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Print JSON.
@@ -151,7 +156,13 @@ pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
     match cmd {
         BenchCommand::Env(a) => {
             let opts = BenchOptions { steps: a.steps, frame_skip: a.frame_skip, repeats: a.repeats, seed: 0 };
-            let r = if super::render::is_ant_task(&a.task) {
+            let r = if a.task == HAND_REACH {
+                let cfg: HandReachConfig = super::render::task_config(registry, &a.task, &a.set)?;
+                bench_hand_reach(&a.task, &cfg, &opts)
+            } else if a.task == HAND_MANIPULATE {
+                let cfg: HandManipulateConfig = super::render::task_config(registry, &a.task, &a.set)?;
+                bench_hand_manipulate(&a.task, &cfg, &opts)
+            } else if super::render::is_ant_task(&a.task) {
                 let cfg = super::render::ant_config(registry, &a.task, &a.set)?;
                 bench_ant_env(&a.task, &cfg, &opts)
             } else {
