@@ -21,11 +21,16 @@ pub struct BenchOptions {
     pub repeats: usize,
     /// Seed of the random actions and resets (default: 0).
     pub seed: u64,
+    /// When to reset. `None` (default): on irreversibility (a pit, a dropped cube), as our
+    /// supervisor does. `Some(n)`: every `n` env steps whatever the state, as a gymnasium
+    /// `TimeLimit` does (the peers' protocol: GR's hand tasks reset every 50 steps and have no
+    /// drop detector, so a dropped cube keeps falling until then).
+    pub episode: Option<u64>,
 }
 
 impl Default for BenchOptions {
     fn default() -> Self {
-        Self { steps: 200_000, frame_skip: None, repeats: 5, seed: 0 }
+        Self { steps: 200_000, frame_skip: None, repeats: 5, seed: 0, episode: None }
     }
 }
 
@@ -173,13 +178,17 @@ fn measure(
         let mut rng = rsa_core::stream(opts.seed.wrapping_add(rep as u64), "bench-env");
         let mut action = vec![0.0f32; dim];
         let t0 = Instant::now();
-        for _ in 0..opts.steps {
+        for i in 1..=opts.steps {
             for a in action.iter_mut() {
                 *a = rng.random_range(-1.0..=1.0);
             }
             let stepped = env.step(&action);
+            let due = match opts.episode {
+                Some(n) => i % n.max(1) == 0,
+                None => env.is_irreversible(),
+            };
             // A blow-up is recovered as the supervisor does: a counted manual reset.
-            if matches!(stepped, Err(EnvError::PhysicsBlowUp { .. })) || env.is_irreversible() {
+            if matches!(stepped, Err(EnvError::PhysicsBlowUp { .. })) || due {
                 env.manual_reset(&mut rng)?;
                 manual_resets += 1;
             } else {
@@ -271,7 +280,7 @@ mod tests {
 
     #[test]
     fn bench_reports_consistent_rates_and_applies_the_frame_skip() {
-        let opts = BenchOptions { steps: 2000, frame_skip: Some(1), repeats: 1, seed: 3 };
+        let opts = BenchOptions { steps: 2000, frame_skip: Some(1), repeats: 1, seed: 3, episode: None };
         let r = bench_env("point-imaze-trap", &PointMazeConfig::trap_default(), &opts).expect("bench");
         assert_eq!((r.steps, r.frame_skip, r.task.as_str()), (2000, 1, "point-imaze-trap"));
         assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0 && r.reset_us > 0.0);
@@ -284,7 +293,7 @@ mod tests {
 
     #[test]
     fn the_ant_bench_runs_both_loops() {
-        let opts = BenchOptions { steps: 50, frame_skip: None, repeats: 1, seed: 1 };
+        let opts = BenchOptions { steps: 50, frame_skip: None, repeats: 1, seed: 1, episode: None };
         let r = bench_ant_env("ant-open", &AntConfig::default().with_cell_size(2.0), &opts).expect("bench");
         assert_eq!((r.frame_skip, r.peer), (5, GR_ANT_MAZE));
         assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0);
@@ -293,7 +302,7 @@ mod tests {
 
     #[test]
     fn hand_benches_report_their_peer_and_substeps() {
-        let opts = BenchOptions { steps: 50, frame_skip: Some(4), repeats: 1, seed: 1 };
+        let opts = BenchOptions { steps: 50, frame_skip: Some(4), repeats: 1, seed: 1, episode: None };
         let r = bench_hand_reach("hand-reach", &HandReachConfig::default(), &opts).expect("reach");
         assert_eq!((r.frame_skip, r.peer, r.dt), (4, GR_HAND_REACH, 0.002));
         assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec > 0.0 && r.reset_us > 0.0);
@@ -301,5 +310,18 @@ mod tests {
             .expect("manipulate");
         assert_eq!(r.peer, GR_HAND_MANIPULATE);
         assert!(r.to_string().contains("HandManipulateBlock-v1"));
+    }
+
+    #[test]
+    fn the_time_limit_protocol_resets_on_the_clock_not_on_drops() {
+        // Random actions drop the cube within a few steps: the default protocol resets at each
+        // drop, the TimeLimit one only every `episode` steps.
+        let cfg = HandManipulateConfig::default();
+        let base = BenchOptions { steps: 60, frame_skip: None, repeats: 1, seed: 1, episode: None };
+        let on_drop = bench_hand_manipulate("hand-manipulate", &cfg, &base).expect("on drop");
+        let timed = BenchOptions { episode: Some(20), ..base };
+        let clock = bench_hand_manipulate("hand-manipulate", &cfg, &timed).expect("time limit");
+        assert_eq!(clock.manual_resets, 3, "60 steps / 20");
+        assert!(on_drop.manual_resets > clock.manual_resets, "{} drops", on_drop.manual_resets);
     }
 }

@@ -99,6 +99,10 @@ pub struct EnvArgs {
     /// Timed runs (medians are reported).
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
+    /// Reset every N env steps (a gymnasium TimeLimit: the peers' protocol, e.g. 50 for GR's hand
+    /// tasks) instead of on irreversibility (the default, as our supervisor does).
+    #[arg(long, value_name = "N")]
+    pub episode: Option<u64>,
     /// Override task parameters (keys of `[task]`, as for `rsa render`): `--set cell_size=2.0`,
     /// `--set hand.drive=\"bullet_motor\"`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -155,7 +159,13 @@ fn print<T: serde::Serialize + std::fmt::Debug>(report: &T, json: bool) -> Resul
 pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
     match cmd {
         BenchCommand::Env(a) => {
-            let opts = BenchOptions { steps: a.steps, frame_skip: a.frame_skip, repeats: a.repeats, seed: 0 };
+            let opts = BenchOptions {
+                steps: a.steps,
+                frame_skip: a.frame_skip,
+                repeats: a.repeats,
+                seed: 0,
+                episode: a.episode,
+            };
             let r = if a.task == HAND_REACH {
                 let cfg: HandReachConfig = super::render::task_config(registry, &a.task, &a.set)?;
                 bench_hand_reach(&a.task, &cfg, &opts)
