@@ -103,20 +103,7 @@ int32_t rsa_body_set_state(rsa_world *world, int32_t id, const rsa_real *pos, co
         btTransform t;
         t.setIdentity();
         t.setOrigin(btVector3(pos[0], pos[1], pos[2]));
-        const btVector3 v(lin_vel[0], lin_vel[1], lin_vel[2]);
-        const btVector3 zero(0, 0, 0);
-        b->setWorldTransform(t);
-        b->setInterpolationWorldTransform(t);
-        b->setLinearVelocity(v);
-        b->setAngularVelocity(zero);
-        b->setInterpolationLinearVelocity(v);
-        b->setInterpolationAngularVelocity(zero);
-        b->clearForces();
-        if (b->getBroadphaseHandle()) {
-            world->broadphase.getOverlappingPairCache()->cleanProxyFromPairs(b->getBroadphaseHandle(),
-                                                                             &world->dispatcher);
-        }
-        world->world.updateSingleAabb(b);
+        teleport(world, b, t, btVector3(lin_vel[0], lin_vel[1], lin_vel[2]), btVector3(0, 0, 0));
         return RSA_OK;
     });
 }

@@ -745,19 +745,7 @@ int32_t rsa_body_set_pose(rsa_world *world, int32_t id, const rsa_real *in) {
         if (!b) return RSA_ERR_BAD_BODY;
         if (quat(in + 3).length2() < btScalar(1e-12)) return RSA_ERR_BAD_ARG;
         const btTransform t(quat(in + 3), vec3(in));
-        const btVector3 v = vec3(in + 7), w = vec3(in + 10);
-        b->setWorldTransform(t);
-        b->setInterpolationWorldTransform(t);
-        b->setLinearVelocity(v);
-        b->setAngularVelocity(w);
-        b->setInterpolationLinearVelocity(v);
-        b->setInterpolationAngularVelocity(w);
-        b->clearForces();
-        if (b->getBroadphaseHandle()) {
-            world->broadphase.getOverlappingPairCache()->cleanProxyFromPairs(b->getBroadphaseHandle(),
-                                                                             &world->dispatcher);
-        }
-        world->world.updateSingleAabb(b);
+        teleport(world, b, t, vec3(in + 7), vec3(in + 10));
         return RSA_OK;
     });
 }

@@ -168,6 +168,24 @@ struct rsa_world {
     }
 };
 
+// Puts rigid body `b` of `world` at `t` moving at `v` / `w` (current and interpolation state),
+// with no pending forces and no cached contact pairs: a reset independent of the history.
+inline void teleport(rsa_world *world, btRigidBody *b, const btTransform &t, const btVector3 &v,
+                     const btVector3 &w) {
+    b->setWorldTransform(t);
+    b->setInterpolationWorldTransform(t);
+    b->setLinearVelocity(v);
+    b->setAngularVelocity(w);
+    b->setInterpolationLinearVelocity(v);
+    b->setInterpolationAngularVelocity(w);
+    b->clearForces();
+    if (b->getBroadphaseHandle()) {
+        world->broadphase.getOverlappingPairCache()->cleanProxyFromPairs(b->getBroadphaseHandle(),
+                                                                         &world->dispatcher);
+    }
+    world->world.updateSingleAabb(b);
+}
+
 // Runs `f`, turning any exception into a status code.
 template <typename F>
 inline int32_t guarded(F &&f) {
