@@ -40,6 +40,8 @@ pub(crate) struct HostTrace {
     inv_std: Vec<Vec<f32>>,
     /// Two gradient buffers used in turn, `[K, n, widest]` each.
     grad: [Vec<f32>; 2],
+    /// Row indices of one network in [`HostMlp::input_grad_routed`].
+    rows: Vec<usize>,
 }
 
 impl HostTrace {
@@ -68,6 +70,23 @@ impl HostTrace {
         for g in &mut self.grad {
             g.resize(kk * n * widest, 0.0);
         }
+    }
+}
+
+/// The layer norm's Jacobian on one row, in place: `row` enters as the gradient w.r.t. the
+/// normalised output (before the gain) and leaves as the gradient w.r.t. the pre-norm input.
+fn layer_norm_backward_row(row: &mut [f32], x_hat: &[f32], gain: &[f32], inv_std: f32) {
+    let o = row.len();
+    let (mut m1, mut m2) = (0.0f32, 0.0f32);
+    for j in 0..o {
+        let d = row[j] * gain[j];
+        row[j] = d;
+        m1 += d;
+        m2 += d * x_hat[j];
+    }
+    let (m1, m2) = (m1 / o as f32, m2 / o as f32);
+    for j in 0..o {
+        row[j] = (row[j] - m1 - x_hat[j] * m2) * inv_std;
     }
 }
 
@@ -248,18 +267,7 @@ impl HostMlp {
                     }
                     for (r, row) in dz.chunks_exact_mut(o).enumerate() {
                         let k = r / n;
-                        let (xhr, gk) = (&xh[r * o..(r + 1) * o], &g[k * o..(k + 1) * o]);
-                        let (mut m1, mut m2) = (0.0f32, 0.0f32);
-                        for j in 0..o {
-                            let d = row[j] * gk[j];
-                            row[j] = d;
-                            m1 += d;
-                            m2 += d * xhr[j];
-                        }
-                        let (m1, m2) = (m1 / o as f32, m2 / o as f32);
-                        for j in 0..o {
-                            row[j] = (row[j] - m1 - xhr[j] * m2) * inv[r];
-                        }
+                        layer_norm_backward_row(row, &xh[r * o..(r + 1) * o], &g[k * o..(k + 1) * o], inv[r]);
                     }
                 }
             }
@@ -325,6 +333,75 @@ impl HostMlp {
                 for (j, (param, g)) in self.params.iter_mut().zip(gr).enumerate().skip(p).take(count) {
                     f(j, param, g);
                 }
+            }
+        }
+    }
+
+    /// Input gradient when each row's output gradient belongs to one network only: row `r`
+    /// backpropagates `dy[r]` through network `route[r]` (SAC's actor step through
+    /// `min_k Q_k`, where the other networks' gradients are zero). Each network's products then
+    /// run on its own rows alone: `1 / K` of the work of [`HostMlp::backward`] with zero rows,
+    /// the same result. No parameter gradients. Needs the networks to share their input
+    /// (`k_in == 1` in the last [`HostMlp::forward`]).
+    ///
+    /// # Shapes
+    /// `dy`: `[n, output]`; `route`: `[n]`, each `< K`; `dx`: `[n, input]`.
+    #[track_caller]
+    pub(crate) fn input_grad_routed(
+        &self,
+        tr: &mut HostTrace,
+        dy: &[f32],
+        route: &[usize],
+        dx: &mut [f32],
+        par: Par,
+    ) {
+        let (kk, n) = (self.ensemble, tr.n);
+        let n_layers = self.layers.len();
+        let (input, output) = (self.layers[0].input, self.layers[n_layers - 1].output);
+        assert_eq!(tr.k_in, 1, "host mlp: routed input gradient needs a shared input");
+        assert_eq!(dy.len(), n * output, "host mlp: dy must be n x output");
+        assert_eq!(route.len(), n, "host mlp: one route per row");
+        assert!(route.iter().all(|&k| k < kk), "host mlp: route must name a network below {kk}");
+        assert_eq!(dx.len(), n * input, "host mlp: dx must be n x input");
+        let HostTrace { acts, x_hat, inv_std, grad, rows, .. } = tr;
+        let [ga, gb] = grad;
+        for k in 0..kk {
+            rows.clear();
+            rows.extend((0..n).filter(|&r| route[r] == k));
+            let m = rows.len();
+            if m == 0 {
+                continue;
+            }
+            let (mut cur, mut other) = (&mut *ga, &mut *gb);
+            for (j, &r) in rows.iter().enumerate() {
+                cur[j * output..(j + 1) * output].copy_from_slice(&dy[r * output..(r + 1) * output]);
+            }
+            for l in (0..n_layers).rev() {
+                let layer = self.layers[l];
+                let (i, o, p) = (layer.input, layer.output, self.offsets[l]);
+                let dz = &mut cur[..m * o];
+                if layer.hidden {
+                    let gain = layer.layer_norm.then(|| &self.params[p + 2]);
+                    for (row, &r) in dz.chunks_exact_mut(o).zip(rows.iter()) {
+                        let at = (k * n + r) * o..(k * n + r + 1) * o;
+                        self.activation.backward_host(&acts[l + 1][at.clone()], row);
+                        if let Some(g) = gain {
+                            layer_norm_backward_row(
+                                row,
+                                &x_hat[l][at],
+                                &g[k * o..(k + 1) * o],
+                                inv_std[l][k * n + r],
+                            );
+                        }
+                    }
+                }
+                let wk = &self.params[p][k * i * o..(k + 1) * i * o];
+                let next = &mut other[..m * i];
+                matmul(next, dz, Op::N, wk, Op::T, [m, i, o], false, par);
+                std::mem::swap(&mut cur, &mut other);
+            }
+            for (j, &r) in rows.iter().enumerate() {
+                dx[r * input..(r + 1) * input].copy_from_slice(&cur[j * input..(j + 1) * input]);
             }
         }
     }
@@ -425,6 +502,37 @@ mod tests {
     #[test]
     fn finite_differences_match_backward_relu_ensemble_inputs() {
         check(MlpConfig::new(vec![16]), 2, 2);
+    }
+
+    #[test]
+    fn routed_input_gradient_equals_the_masked_full_backward() {
+        for cfg in [
+            MlpConfig::new(vec![16, 12]),
+            MlpConfig::new(vec![8]).with_activation(Activation::Tanh).with_layer_norm(true),
+        ] {
+            let (n, din, dout, kk) = (9, 5, 2, 3);
+            let mut rng = rsa_core::stream(11, "routed");
+            let mut mlp = cfg.init_host(din, dout, kk, &mut rng);
+            let x: Vec<f32> = (0..n * din).map(|_| rsa_core::uniform(&mut rng, -1.0, 1.0)).collect();
+            let dy: Vec<f32> = (0..n * dout).map(|_| rsa_core::uniform(&mut rng, -1.0, 1.0)).collect();
+            // Every network gets some rows, one gets none in the second pattern.
+            for route in [(0..n).map(|r| r % kk).collect::<Vec<_>>(), (0..n).map(|r| 2 * (r % 2)).collect()] {
+                let mut masked = vec![0.0; kk * n * dout];
+                for (r, &k) in route.iter().enumerate() {
+                    masked[(k * n + r) * dout..(k * n + r + 1) * dout]
+                        .copy_from_slice(&dy[r * dout..(r + 1) * dout]);
+                }
+                let mut tr = HostTrace::default();
+                mlp.forward(&x, 1, n, &mut tr, Par::Seq);
+                let mut want = vec![0.0; n * din];
+                mlp.backward(&mut tr, &masked, None, Some(&mut want), Par::Seq, None);
+                let mut got = vec![f32::NAN; n * din];
+                mlp.input_grad_routed(&mut tr, &dy, &route, &mut got, Par::Seq);
+                for (g, w) in got.iter().zip(&want) {
+                    assert!((g - w).abs() <= 1e-6 * (1.0 + w.abs()), "routed {g} vs masked {w}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -57,8 +57,10 @@ struct Scratch {
     eps: Vec<f32>,
     /// Critic targets `y`, `[n]`.
     y: Vec<f32>,
-    /// Gradient w.r.t. the two critics' outputs, `[2, n, 1]`.
+    /// Gradient w.r.t. the critics' outputs: `[2, n, 1]` (critic step), `[n, 1]` (actor step).
     dq: Vec<f32>,
+    /// The critic each row's actor gradient flows through (the smaller), `[n]`.
+    route: Vec<usize>,
     /// Gradient w.r.t. the critic input, `[1, n, S + G + A]`.
     dx: Vec<f32>,
     /// `dQ/da`, `[n, A]`.
@@ -281,17 +283,19 @@ impl Sac {
         w.pi.sample(head, eps_now, ad, lo, hi);
         Self::concat_rows(&[(&w.sg, obs), (&w.pi.action, ad)], n, &mut w.q_in);
         let q_pi = self.critic.forward(&w.q_in, 1, n, &mut w.critic_trace, par);
-        // Each row's gradient flows through the smaller critic (ties: the first).
+        // Each row's gradient flows through the smaller critic only (ties: the first), so each
+        // critic backpropagates its own rows.
         let mut q_pi_sum = 0.0f64;
+        w.route.clear();
         for i in 0..n {
             let (q0, q1) = (q_pi[i], q_pi[n + i]);
-            let pick0 = if q0 <= q1 { 1.0 } else { 0.0 };
-            w.dq[i] = pick0;
-            w.dq[n + i] = 1.0 - pick0;
+            w.route.push(usize::from(q1 < q0));
             q_pi_sum += f64::from(q0.min(q1));
         }
+        w.dq.clear();
+        w.dq.resize(n, 1.0);
         w.dx.resize(n * (obs + ad), 0.0);
-        self.critic.backward(&mut w.critic_trace, &w.dq, None, Some(&mut w.dx), par, None);
+        self.critic.input_grad_routed(&mut w.critic_trace, &w.dq, &w.route, &mut w.dx, par);
         w.dq_da.clear();
         for row in w.dx.chunks_exact(obs + ad) {
             w.dq_da.extend_from_slice(&row[obs..]);
