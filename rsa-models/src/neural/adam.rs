@@ -71,12 +71,29 @@ impl Adam {
         m: &mut [f32],
         v: &mut [f32],
     ) {
-        let (b1, b2) = b;
         for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
-            *m = b1 * *m + (1.0 - b1) * g;
-            *v = b2 * *v + (1.0 - b2) * g * g;
-            *p -= step * *m / (v.sqrt() + eps_hat);
+            Self::element(b, (step, eps_hat), p, g, m, v);
         }
+    }
+
+    /// Adam on one element. The moments are flushed to zero below `f32::MIN_POSITIVE`: a
+    /// gradient that stays zero (a dead ReLU unit) decays `m` geometrically into the subnormal
+    /// range, where every vector instruction touching it takes a microcode assist (measured: ~11k
+    /// subnormal moments per SAC update after 3000 updates, Adam ~2x slower). What is flushed is
+    /// below `1.2e-38`, so the parameter step changes by less than `lr * 1e-38 / eps`.
+    #[inline(always)]
+    fn element(
+        (b1, b2): (f32, f32),
+        (step, eps_hat): (f32, f32),
+        p: &mut f32,
+        g: f32,
+        m: &mut f32,
+        v: &mut f32,
+    ) {
+        let flush = |x: f32| if x.abs() < f32::MIN_POSITIVE { 0.0 } else { x };
+        *m = flush(b1 * *m + (1.0 - b1) * g);
+        *v = flush(b2 * *v + (1.0 - b2) * g * g);
+        *p -= step * *m / (v.sqrt() + eps_hat);
     }
 
     /// Starts one step on host parameters: advances the step count; then call
@@ -111,9 +128,7 @@ impl Adam {
                 simd(|| {
                     let all = p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()).zip(t);
                     for ((((p, &g), m), v), t) in all {
-                        *m = b1 * *m + (1.0 - b1) * g;
-                        *v = b2 * *v + (1.0 - b2) * g * g;
-                        *p -= step * *m / (v.sqrt() + eps_hat);
+                        Self::element((b1, b2), (step, eps_hat), p, g, m, v);
                         *t = *t * (1.0 - tau) + *p * tau;
                     }
                 })
@@ -154,5 +169,31 @@ impl Adam {
         self.v.clone_from(&s.v);
         self.t = s.t;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gradient_that_stops_leaves_zero_moments_never_subnormal_ones() {
+        let mut adam = Adam::new_host(1e-3, &[vec![0.0; 3]]);
+        let mut p = vec![0.5f32; 3];
+        let g_on = [1e-3f32, -2.0, 0.0];
+        for t in 0..3000 {
+            let g = if t == 0 { g_on } else { [0.0; 3] };
+            let s = adam.begin_step();
+            adam.update_param(s, 0, &mut p, &g, None);
+            let st = adam.state();
+            for x in st.m[0].iter().chain(&st.v[0]) {
+                assert!(!x.is_subnormal(), "step {t}: subnormal moment {x:e}");
+            }
+        }
+        // 0.9^3000 and 0.999^3000 underflow: the moments have decayed to exactly zero.
+        let st = adam.state();
+        assert!(st.m[0].iter().all(|&m| m == 0.0), "m {:?}", st.m[0]);
+        assert!(st.v[0][1] > 0.0 && st.v[0][1] < 1e-1, "v still decaying: {:e}", st.v[0][1]);
+        assert!(p.iter().all(|x| x.is_finite()));
     }
 }

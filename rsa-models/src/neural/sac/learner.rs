@@ -171,8 +171,9 @@ impl Sac {
         let a = self.actor.macs_per_row() as u64;
         let c = self.critic.macs_per_row() as u64 * 2;
         // Critic step: actor fwd (target), target critics fwd, critics fwd + full backward (2x).
-        // Actor step: actor fwd + backward (2x), critics fwd + input-only backward (1x).
-        let per_row = a + c + c * 3 + a * 3 + c * 2;
+        // Actor step: actor fwd + backward (2x), critics fwd + input-only backward of the
+        // smaller critic of each row (half the twin critics' forward).
+        let per_row = a + c + c * 3 + a * 3 + c + c / 2;
         per_row * n as u64
     }
 
