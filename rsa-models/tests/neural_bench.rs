@@ -1,6 +1,6 @@
 //! The SAC learner benchmark, run on demand (timing never asserts):
 //! `cargo test --release -p rsa-models --test neural_bench -- --ignored --nocapture`.
-//! Environment: `RSA_BENCH_THREADS` (default 1), `RSA_BENCH_UPDATES` (default 300),
+//! Environment: `RSA_BENCH_THREADS` (default 1), `RSA_BENCH_UPDATES` (default 3000),
 //! `RSA_BENCH_REFERENCE` (default 1; 0 skips the interleaved burn-tensor reference update).
 
 /// Named `neural` so that `cargo test -p rsa-models neural` selects these tests.
@@ -13,7 +13,7 @@ mod neural {
         let env = |k: &str, d: usize| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
         let cfg = LearnerBenchConfig {
             threads: env("RSA_BENCH_THREADS", 1),
-            updates: env("RSA_BENCH_UPDATES", 300),
+            updates: env("RSA_BENCH_UPDATES", 3000),
             reference: env("RSA_BENCH_REFERENCE", 1) != 0,
             ..LearnerBenchConfig::default()
         };

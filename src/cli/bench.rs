@@ -138,9 +138,13 @@ pub struct LearnerArgs {
     /// Threads of the model's pool.
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
-    /// Timed updates.
-    #[arg(long, default_value_t = 300)]
+    /// Timed updates (3000: the SB3 peer's protocol in PEERS.md, and past the ~700 updates after
+    /// which dead units' Adam moments would decay into subnormals).
+    #[arg(long, default_value_t = 3000)]
     pub updates: usize,
+    /// Skip the interleaved burn-tensor reference update (its figures are then absent).
+    #[arg(long)]
+    pub no_reference: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -199,6 +203,7 @@ pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
                 batch: a.batch,
                 threads: a.threads,
                 updates: a.updates,
+                reference: !a.no_reference,
                 ..Default::default()
             };
             let r = rsa::models::neural::bench::bench_sac(cfg)

@@ -30,7 +30,7 @@ pub struct LearnerBenchConfig {
     pub action_dim: usize,
     /// Untimed updates first (default: 30).
     pub warmup: usize,
-    /// Timed updates (default: 300).
+    /// Timed updates (default: 3000, as the SB3 peer figure in `PEERS.md`).
     pub updates: usize,
     /// Seed (default: 0).
     pub seed: u64,
@@ -49,7 +49,7 @@ impl Default for LearnerBenchConfig {
             goal_dim: 2,
             action_dim: 2,
             warmup: 30,
-            updates: 300,
+            updates: 3000,
             seed: 0,
             reference: true,
         }
