@@ -269,3 +269,37 @@ fn ant_compare_configs_plan_every_algorithm_on_the_ant() {
         assert!(plan.runs.iter().all(|r| r.config.task.kind == kind && r.config.train.steps == 30_000));
     }
 }
+
+#[test]
+fn every_shipped_experiment_config_loads_and_builds() {
+    let reg = Registry::with_builtins();
+    let root = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
+    let mut checked = Vec::new();
+    for dir in [root.clone(), format!("{root}/bench")] {
+        let mut paths: Vec<_> = std::fs::read_dir(&dir)
+            .expect("configs dir")
+            .map(|e| e.expect("entry").path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        paths.sort();
+        for path in paths {
+            let text = std::fs::read_to_string(&path).expect("config");
+            let cfg = ExperimentConfig::load(&text, &[], &reg)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            rsa_plugins::Experiment::build(&cfg, &reg, None, false)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            checked.push(path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default());
+        }
+    }
+    for want in ["default.toml", "ant-open-trap.toml", "sac-her-point-imaze.toml"] {
+        assert!(checked.iter().any(|c| c == want), "{want} not among {checked:?}");
+    }
+    // The SB3-protocol loop: SB3's sizes, one update per step, no reset policy.
+    let text =
+        std::fs::read_to_string(format!("{root}/bench/sac-her-point-imaze.toml")).expect("bench config");
+    let cfg = ExperimentConfig::load(&text, &[], &reg).expect("bench config");
+    let resolved = toml::to_string(&cfg).expect("toml");
+    for line in ["hidden = [256, 256]", "batch_size = 256", "updates_per_step = 1.0", "frame_skip = 1"] {
+        assert!(resolved.contains(line), "{line} missing from\n{resolved}");
+    }
+}
