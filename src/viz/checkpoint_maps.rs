@@ -22,6 +22,16 @@ impl Default for VizPoints {
     }
 }
 
+impl VizPoints {
+    /// The paper's goals for a 5 x 3-cell maze of `cell_size`-metre cells (the defaults are for
+    /// 1 m: the ant arena's 4 m cells put them at (3.2, 3.2) and (11.2, 7.2)), and `start` (the
+    /// task's nominal start).
+    pub fn for_task(cell_size: f32, start: [f32; 2]) -> Self {
+        let d = Self::default();
+        Self { goals: d.goals.map(|g| g.map(|v| v * cell_size)), start }
+    }
+}
+
 /// Where the `lambda3` of a psi map came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Lambda3Source {
@@ -124,12 +134,16 @@ pub fn quantile(v: &[f32], q: f32) -> Option<f32> {
     Some(f[i])
 }
 
-/// Queries the agent's models over `grid` for the four maps.
+/// Queries the agent's models over `grid` for the four maps. Every queried state is `rest` (a
+/// full state at rest: the task's nominal start) moved to a point of the grid (or to
+/// `points.start`), so the other coordinates are those of a real resting state (the ant upright,
+/// not at height zero with a zero quaternion).
 pub fn probe_maps(
     probe: &mut dyn AgentProbe,
     grid: &StateGrid,
     thresholds: &Thresholds,
     points: &VizPoints,
+    rest: &[f32],
     env_step: u64,
 ) -> Result<CheckpointMaps, VizError> {
     let (sd, gd, ad) = (probe.state_dim(), probe.goal_dim(), probe.action_dim());
@@ -138,8 +152,14 @@ pub fn probe_maps(
             "maps need a planar task (state [x, y, ...], goal (x, y)); this one has state_dim {sd}, goal_dim {gd}"
         )));
     }
+    if rest.len() != sd {
+        return Err(VizError::Unsupported(format!(
+            "the resting state has {} values, the agent's states {sd}",
+            rest.len()
+        )));
+    }
     let n = grid.centres.len();
-    let states = grid.states(sd);
+    let states = grid.states(rest);
     let band = [thresholds.lambda1, thresholds.lambda2];
     let mut maps = Vec::with_capacity(4);
     let mut out = vec![0.0; n];
@@ -151,7 +171,7 @@ pub fn probe_maps(
         maps.push(Map { kind: MapKind::StatesToGoal { goal }, shown: raw.clone(), raw, mark: band });
     }
     // (b) I(s0, g) over goals g, from s0 at rest.
-    let mut s0 = vec![0.0; sd];
+    let mut s0 = rest.to_vec();
     s0[..2].copy_from_slice(&points.start);
     let starts: Vec<f32> = std::iter::repeat_n(s0.iter().copied(), n).flatten().collect();
     let goals: Vec<f32> = grid.centres.iter().flatten().copied().collect();
@@ -179,4 +199,17 @@ pub fn probe_maps(
     let shown = raw.iter().map(|v| v / scale).collect();
     maps.push(Map { kind: MapKind::Psi, raw, shown, mark: [f32::NEG_INFINITY, lambda3 / scale] });
     Ok(CheckpointMaps { env_step, maps, band, lambda3, lambda3_source, psi_max })
+}
+
+#[cfg(test)]
+mod points_tests {
+    use super::*;
+
+    #[test]
+    fn task_points_scale_the_papers_goals_with_the_cell_and_start_at_the_nominal_start() {
+        assert_eq!(VizPoints::for_task(1.0, [4.8, 2.8]), VizPoints::default());
+        let ant = VizPoints::for_task(4.0, [18.0, 10.0]);
+        assert_eq!(ant.goals, [[3.2, 3.2], [11.2, 7.2]]);
+        assert_eq!(ant.start, [18.0, 10.0]);
+    }
 }

@@ -54,15 +54,42 @@ impl StateGrid {
         self.index.iter().map(|i| i.map_or(f32::NAN, |i| free[i])).collect()
     }
 
-    /// States `[x, y, 0, ..., 0]` (zero velocity) of length `state_dim` at every free centre.
+    /// `template` (a full state at rest, e.g. the task's nominal start) moved to every free centre:
+    /// its `(x, y)` replaced, everything else (velocities, the ant's height, orientation and joint
+    /// angles) kept.
     ///
     /// # Shapes
-    /// Returns `centres.len() x state_dim`.
-    pub fn states(&self, state_dim: usize) -> Vec<f32> {
-        let mut s = vec![0.0; self.centres.len() * state_dim];
-        for (row, p) in s.chunks_exact_mut(state_dim).zip(&self.centres) {
-            row[..2].copy_from_slice(p);
+    /// `template`: `state_dim >= 2`; returns `centres.len() x state_dim`.
+    #[track_caller]
+    pub fn states(&self, template: &[f32]) -> Vec<f32> {
+        assert!(template.len() >= 2, "states: the template must start with (x, y)");
+        let mut s = Vec::with_capacity(self.centres.len() * template.len());
+        for p in &self.centres {
+            s.extend_from_slice(&p[..]);
+            s.extend_from_slice(&template[2..]);
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rsa_envs_bullet::MazeMap;
+
+    #[test]
+    fn query_states_keep_the_resting_state_beyond_x_and_y() {
+        let map = MazeMap::parse(&["11111", "10001", "11111"]).expect("map");
+        let layout = MazeLayout::new(map, 4.0, 2.0, 2.0, 1.0);
+        let grid = StateGrid::new(&layout, 1.0);
+        assert!(grid.centres.len() >= 3, "{} free cells", grid.centres.len());
+        // An ant-like resting state: height 0.75, unit quaternion, joint angles, zero velocity.
+        let rest = [9.0, 9.0, 0.75, 1.0, 0.0, 0.0, 0.0, 0.3, -0.5, 0.0];
+        let s = grid.states(&rest);
+        assert_eq!(s.len(), grid.centres.len() * rest.len());
+        for (row, c) in s.chunks_exact(rest.len()).zip(&grid.centres) {
+            assert_eq!(&row[..2], &c[..]);
+            assert_eq!(&row[2..], &rest[2..]);
+        }
     }
 }

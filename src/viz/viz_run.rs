@@ -24,13 +24,13 @@ pub struct VizOptions {
     pub max_checkpoints: usize,
     /// Grid cell side in metres (default: 0.1).
     pub resolution: f32,
-    /// The fixed goals and start state.
-    pub points: VizPoints,
+    /// The fixed goals and start state (default: from the task, [`VizPoints::for_task`]).
+    pub points: Option<VizPoints>,
 }
 
 impl Default for VizOptions {
     fn default() -> Self {
-        Self { out: None, max_checkpoints: 4, resolution: DEFAULT_RESOLUTION, points: VizPoints::default() }
+        Self { out: None, max_checkpoints: 4, resolution: DEFAULT_RESOLUTION, points: None }
     }
 }
 
@@ -104,6 +104,12 @@ pub fn viz_run(run_dir: &Path, registry: &Registry, opts: &VizOptions) -> Result
         )));
     }
     let grid = StateGrid::new(&layout, opts.resolution);
+    let rest = registry
+        .build_task(&cfg.task)?
+        .make(cfg.seed)
+        .map_err(|e| rsa_plugins::PluginError::build(&cfg.task.kind, e))?
+        .nominal_start();
+    let points = opts.points.unwrap_or_else(|| VizPoints::for_task(layout.cell_size(), [rest[0], rest[1]]));
     let mut exp = Experiment::build(&cfg, registry, None, false)?;
     let mut checkpoints = vec![];
     for i in evenly_spaced(all.len(), opts.max_checkpoints) {
@@ -115,7 +121,7 @@ pub fn viz_run(run_dir: &Path, registry: &Registry, opts: &VizOptions) -> Result
                 "agent \"{name}\" exposes no I / psi models to draw (Agent::probe)"
             ))
         })?;
-        checkpoints.push(probe_maps(probe, &grid, &thresholds, &opts.points, env_step)?);
+        checkpoints.push(probe_maps(probe, &grid, &thresholds, &points, &rest, env_step)?);
     }
     let out = opts.out.clone().unwrap_or_else(|| run_dir.join("viz"));
     std::fs::create_dir_all(&out).map_err(|e| VizError::io(&out, e))?;
