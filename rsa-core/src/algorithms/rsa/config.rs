@@ -49,6 +49,10 @@ pub struct RsaConfig {
     /// Reward penalty of an aborted forward action and of reset actions judged irreversible
     /// (default: 5.0).
     pub penalty: f32,
+    /// The penalty of reset actions judged irreversible, when it should differ from `penalty`
+    /// (default: unset, i.e. `penalty`; 0 leaves the reset policy's reward to the explorer).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reset_penalty: Option<f32>,
     /// Env steps before `psi` may abort anything (default: 2000).
     pub sf_warmup: u64,
     /// Env steps between SF trainings (default: 1 for minibatch models; window models refit
@@ -91,6 +95,7 @@ impl Default for RsaConfig {
             task_goals_scored: 32,
             score_states: 64,
             penalty: 5.0,
+            reset_penalty: None,
             sf_warmup: 2000,
             sf_train_every: 1,
             sf_refit_every: 500,
@@ -160,6 +165,9 @@ impl RsaConfig {
         }
         if !(self.penalty.is_finite() && self.penalty >= 0.0) {
             return bad("penalty", self.penalty.to_string(), "a number >= 0");
+        }
+        if let Some(p) = self.reset_penalty.filter(|p| !(p.is_finite() && *p >= 0.0)) {
+            return bad("reset_penalty", p.to_string(), "a number >= 0 (or leave it out: penalty)");
         }
         self.forward.validate(&format!("{section}.forward"))?;
         self.reset.validate(&format!("{section}.reset"))

@@ -32,7 +32,7 @@ impl Rsa {
         let mut bonus = [0.0];
         self.explorer.bonus(&step.next_obs.state, &mut bonus);
         let irreversible = self.judged_irreversible(&step.obs.state, step.action)?;
-        let penalty = if irreversible { -self.cfg.penalty } else { 0.0 };
+        let penalty = if irreversible { -self.cfg.reset_penalty.unwrap_or(self.cfg.penalty) } else { 0.0 };
         let r_hat = self.cfg.bonus_scale * bonus[0] + penalty;
         self.pi_r.record(&Transition {
             state: &step.obs.state,

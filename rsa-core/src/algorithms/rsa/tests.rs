@@ -221,3 +221,30 @@ fn save_and_load_restore_identical_behaviour() {
     assert_eq!(ea, eb);
     assert_eq!(env_a.observe(), env_b.observe());
 }
+
+#[test]
+fn reset_actions_judged_irreversible_get_the_reset_penalty_when_set() {
+    // RegionSf: psi = 0 beyond x = 0.6; I = exp(-d / 0.3) > 0.009 in the unit room, so with the
+    // band [0, 0.001] nothing is informative and the agent stays in its reset phase; no explorer
+    // bonus, so the reset reward is the penalty alone.
+    for (reset_penalty, want) in [(None, -5.0), (Some(0.0), 0.0), (Some(2.5), -2.5)] {
+        let cfg = RsaConfig {
+            sf_warmup: 0,
+            lambda3: AbortThreshold::Absolute { value: 0.5 },
+            lambda1: 0.0,
+            lambda2: 0.001,
+            bonus_scale: 0.0,
+            reset_penalty,
+            ..RsaConfig::default()
+        };
+        let (mut agent, mut env) = rsa(cfg, 0.3, 0.6);
+        agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+        env.set_state(&[0.65, 0.5]).unwrap();
+        let mut unit = [0.0; 2];
+        let obs = env.observe();
+        agent.act(&obs, &mut unit).unwrap();
+        assert_eq!(agent.phase(), Phase::Reset);
+        let fb = agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &obs, env_step: 1 }).unwrap();
+        assert_eq!(fb.stats.get("charts/reset_reward"), Some(want), "reset_penalty {reset_penalty:?}");
+    }
+}
