@@ -7,6 +7,7 @@
 //! `hand-manipulate`) is a Featherstone multibody too. All `unsafe` code lives in the private `ffi`
 //! module; everything else is safe Rust.
 
+mod blow_up;
 mod error;
 #[allow(unsafe_code)]
 mod ffi;

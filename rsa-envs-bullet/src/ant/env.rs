@@ -3,6 +3,7 @@
 use super::factory::Shared;
 use super::model::{ANT_JOINTS, AntGeometry, LEGS, ant_desc, foot_local, joint_limits};
 use super::outline::AntOutline;
+use crate::blow_up::BlowUp;
 use crate::maze::{Cell, add_static_maze};
 use crate::{Error, IDENTITY_ROT, Link, MultiBodyId, MultiBodyState, Real, World, real_to_f32};
 use rand::RngExt;
@@ -36,7 +37,7 @@ pub struct AntEnv {
     ant: MultiBodyId,
     state: MultiBodyState,
     cmd: [Real; ANT_JOINTS],
-    blown_up: Option<String>,
+    blown_up: BlowUp,
     flipped: bool,
     flips: u64,
     events: Vec<EnvEvent>,
@@ -52,7 +53,7 @@ impl AntEnv {
             ant,
             state,
             cmd: [0.0; ANT_JOINTS],
-            blown_up: None,
+            blown_up: BlowUp::default(),
             flipped: false,
             flips: 0,
             events: Vec::new(),
@@ -163,13 +164,7 @@ impl AntEnv {
     /// Checks the state after a step; a blow-up is remembered until the next reset.
     fn check_blow_up(&mut self) -> Result<(), EnvError> {
         let detail = blow_up(&self.shared, &self.state);
-        match detail {
-            None => Ok(()),
-            Some(detail) => {
-                self.blown_up = Some(detail.clone());
-                Err(EnvError::PhysicsBlowUp { detail })
-            }
-        }
+        self.blown_up.check(detail)
     }
 
     fn track_flip(&mut self) {
@@ -263,9 +258,7 @@ impl Env for AntEnv {
                 return Err(EnvError::NonFiniteAction { index, value });
             }
         }
-        if let Some(detail) = &self.blown_up {
-            return Err(EnvError::PhysicsBlowUp { detail: format!("{detail} (reset the task first)") });
-        }
+        self.blown_up.refuse_step()?;
         let cfg = &self.shared.cfg;
         for (c, a) in self.cmd.iter_mut().zip(action) {
             *c = Real::from(cfg.gear * a.clamp(-1.0, 1.0));
@@ -278,13 +271,7 @@ impl Env for AntEnv {
             substeps,
             &mut self.state,
         );
-        if let Err(e) = stepped {
-            let e = e.into_env_error(&self.shared.spec.name);
-            if let EnvError::PhysicsBlowUp { detail } = &e {
-                self.blown_up = Some(detail.clone());
-            }
-            return Err(e);
-        }
+        self.blown_up.check_call(stepped, &self.shared.spec.name)?;
         self.check_blow_up()?;
         self.track_flip();
         Ok(())
@@ -359,7 +346,7 @@ impl Env for AntEnv {
         self.world = world;
         self.ant = ant;
         self.state = st;
-        self.blown_up = None;
+        self.blown_up.clear();
         self.flipped = self.up_z() < self.shared.cfg.flip_up_z;
         Ok(())
     }

@@ -7,6 +7,7 @@ use super::reach_env::{check_action, check_state};
 use super::rotation::{Quat, Vec3};
 use super::{HAND_JOINTS, HandScene, SceneBox, cube_goal, perturbed_pose, random_yaw};
 use crate::BodyPose;
+use crate::blow_up::BlowUp;
 use rand::RngExt;
 use rsa_core::{Env, EnvError, EnvSpec, Rng};
 use std::sync::Arc;
@@ -22,7 +23,7 @@ pub struct HandManipulate {
     sim: HandSim,
     cube: BodyPose,
     targets: [f64; HAND_JOINTS],
-    blown_up: Option<String>,
+    blown_up: BlowUp,
 }
 
 impl HandManipulate {
@@ -30,7 +31,7 @@ impl HandManipulate {
         let q: Vec<f64> = shared.cfg.initial_pose.iter().map(|&v| f64::from(v)).collect();
         let pose = resting_pose(shared.rest, Quat::IDENTITY);
         let (sim, cube) = Self::build(&shared, &q, &[0.0; HAND_JOINTS], &pose)?;
-        Ok(Self { shared, sim, cube, targets: [0.0; HAND_JOINTS], blown_up: None })
+        Ok(Self { shared, sim, cube, targets: [0.0; HAND_JOINTS], blown_up: BlowUp::default() })
     }
 
     fn build(
@@ -116,13 +117,7 @@ impl HandManipulate {
                 detail = Some(format!("cube at {p:?} moving at {v:?} m/s, {w:?} rad/s: beyond bounds"));
             }
         }
-        match detail {
-            None => Ok(()),
-            Some(detail) => {
-                self.blown_up = Some(detail.clone());
-                Err(EnvError::PhysicsBlowUp { detail })
-            }
-        }
+        self.blown_up.check(detail)
     }
 
     fn state_from(&self, q: &[f64], cube_pos: Vec3, cube_rot: Quat) -> Vec<f32> {
@@ -160,21 +155,11 @@ impl Env for HandManipulate {
 
     fn step(&mut self, action: &[f32]) -> Result<(), EnvError> {
         check_action(action)?;
-        if let Some(detail) = &self.blown_up {
-            return Err(EnvError::PhysicsBlowUp { detail: format!("{detail} (reset the task first)") });
-        }
+        self.blown_up.refuse_step()?;
         self.shared.model.targets(action, &mut self.targets);
         let stepped = self.sim.step(&self.targets).and_then(|()| self.sim.cube_pose());
-        match stepped {
-            Ok(pose) => self.cube = pose.unwrap_or(self.cube),
-            Err(e) => {
-                let e = e.into_env_error(&self.shared.spec.name);
-                if let EnvError::PhysicsBlowUp { detail } = &e {
-                    self.blown_up = Some(detail.clone());
-                }
-                return Err(e);
-            }
-        }
+        let pose = self.blown_up.check_call(stepped, &self.shared.spec.name)?;
+        self.cube = pose.unwrap_or(self.cube);
         self.check_blow_up()
     }
 
@@ -221,7 +206,7 @@ impl Env for HandManipulate {
         let (sim, cube) = Self::build(&self.shared, &q, &qdot, &pose)?;
         self.sim = sim;
         self.cube = cube;
-        self.blown_up = None;
+        self.blown_up.clear();
         Ok(())
     }
 

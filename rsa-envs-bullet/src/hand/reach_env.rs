@@ -4,6 +4,7 @@ use super::hand_sim::HandSim;
 use super::kinematics::fingertips;
 use super::reach_factory::ReachShared;
 use super::{HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandScene, perturbed_pose, random_configuration};
+use crate::blow_up::BlowUp;
 use rand::RngExt;
 use rsa_core::{Env, EnvError, EnvSpec, Rng};
 use std::sync::Arc;
@@ -17,14 +18,14 @@ pub struct HandReach {
     sim: HandSim,
     tips: [f64; 3 * HAND_FINGERTIPS],
     targets: [f64; HAND_JOINTS],
-    blown_up: Option<String>,
+    blown_up: BlowUp,
 }
 
 impl HandReach {
     pub(crate) fn new(shared: Arc<ReachShared>) -> Result<Self, EnvError> {
         let q: Vec<f64> = shared.cfg.initial_pose.iter().map(|&v| f64::from(v)).collect();
         let (sim, tips) = Self::build(&shared, &q, &[0.0; HAND_JOINTS])?;
-        Ok(Self { shared, sim, tips, targets: [0.0; HAND_JOINTS], blown_up: None })
+        Ok(Self { shared, sim, tips, targets: [0.0; HAND_JOINTS], blown_up: BlowUp::default() })
     }
 
     fn build(shared: &ReachShared, q: &[f64], qdot: &[f64]) -> Result<(HandSim, [f64; 15]), EnvError> {
@@ -74,13 +75,7 @@ impl HandReach {
                 .any(|t| !t.is_finite() || t.abs() > 10.0)
                 .then(|| format!("fingertips {:?}", self.tips))
         });
-        match detail {
-            None => Ok(()),
-            Some(detail) => {
-                self.blown_up = Some(detail.clone());
-                Err(EnvError::PhysicsBlowUp { detail })
-            }
-        }
+        self.blown_up.check(detail)
     }
 
     fn state_from(&self, q: &[f64]) -> Vec<f32> {
@@ -135,22 +130,10 @@ impl Env for HandReach {
 
     fn step(&mut self, action: &[f32]) -> Result<(), EnvError> {
         check_action(action)?;
-        if let Some(detail) = &self.blown_up {
-            return Err(EnvError::PhysicsBlowUp { detail: format!("{detail} (reset the task first)") });
-        }
+        self.blown_up.refuse_step()?;
         self.shared.model.targets(action, &mut self.targets);
-        let name = &self.shared.spec.name;
         let stepped = self.sim.step(&self.targets).and_then(|()| self.sim.fingertips(&self.shared.model));
-        match stepped {
-            Ok(tips) => self.tips = tips,
-            Err(e) => {
-                let e = e.into_env_error(name);
-                if let EnvError::PhysicsBlowUp { detail } = &e {
-                    self.blown_up = Some(detail.clone());
-                }
-                return Err(e);
-            }
-        }
+        self.tips = self.blown_up.check_call(stepped, &self.shared.spec.name)?;
         self.check_blow_up()
     }
 
@@ -181,7 +164,7 @@ impl Env for HandReach {
         let (sim, tips) = Self::build(&self.shared, &q, &qdot)?;
         self.sim = sim;
         self.tips = tips;
-        self.blown_up = None;
+        self.blown_up.clear();
         Ok(())
     }
 

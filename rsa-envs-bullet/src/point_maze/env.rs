@@ -1,6 +1,7 @@
 //! [`PointMaze`]: a sphere sliding on a maze floor under a horizontal force, one Bullet world each.
 
 use super::factory::Shared;
+use crate::blow_up::BlowUp;
 use crate::maze::{MazeScene, build_scene};
 use crate::{BodyId, BodyState, Error, PointParams, Real, SphereDesc, World, real_to_f32};
 use rand::RngExt;
@@ -21,7 +22,7 @@ pub struct PointMaze {
     agent: BodyId,
     params: PointParams,
     body: BodyState,
-    blown_up: Option<String>,
+    blown_up: BlowUp,
 }
 
 impl PointMaze {
@@ -36,7 +37,7 @@ impl PointMaze {
         };
         let [x, y] = cfg.nominal_start;
         let (world, agent, body) = Self::build(&shared, [x, y, 0.0, 0.0])?;
-        Ok(Self { shared, world, agent, params, body, blown_up: None })
+        Ok(Self { shared, world, agent, params, body, blown_up: BlowUp::default() })
     }
 
     /// A fresh world with the agent resting at `(x, y)` on the floor with velocity `(vx, vy)`.
@@ -89,13 +90,7 @@ impl PointMaze {
         } else {
             None
         };
-        match detail {
-            None => Ok(()),
-            Some(detail) => {
-                self.blown_up = Some(detail.clone());
-                Err(EnvError::PhysicsBlowUp { detail })
-            }
-        }
+        self.blown_up.check(detail)
     }
 
     /// The engine's own limit on this scene: `n_steps` control steps looped in C++ with
@@ -146,18 +141,10 @@ impl Env for PointMaze {
                 return Err(EnvError::NonFiniteAction { index, value });
             }
         }
-        if let Some(detail) = &self.blown_up {
-            return Err(EnvError::PhysicsBlowUp { detail: format!("{detail} (reset the task first)") });
-        }
+        self.blown_up.refuse_step()?;
         let a = [Real::from(action[0].clamp(-1.0, 1.0)), Real::from(action[1].clamp(-1.0, 1.0))];
         let stepped = self.world.step_point(self.agent, a, &self.params, &mut self.body);
-        if let Err(e) = stepped {
-            let e = e.into_env_error(&self.shared.spec.name);
-            if let EnvError::PhysicsBlowUp { detail } = &e {
-                self.blown_up = Some(detail.clone());
-            }
-            return Err(e);
-        }
+        self.blown_up.check_call(stepped, &self.shared.spec.name)?;
         self.check_blow_up()
     }
 
@@ -200,7 +187,7 @@ impl Env for PointMaze {
         self.world = world;
         self.agent = agent;
         self.body = body;
-        self.blown_up = None;
+        self.blown_up.clear();
         Ok(())
     }
 
