@@ -169,3 +169,22 @@ fn tempdir(name: &str) -> std::path::PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     d
 }
+
+#[test]
+fn an_ablation_is_decided_by_its_name_whatever_the_printed_config_says() {
+    let reg = Registry::with_builtins();
+    let room = PointRoom::new(PointRoomConfig::with_corner_trap()).unwrap();
+    let task = TaskInfo::from_env(&room, 64, &mut stream(0, "pool"));
+    // What `rsa config` prints for full RSA, with only the kind changed afterwards.
+    let printed = load(&[]).to_toml().unwrap();
+    assert!(!printed.contains("use_sf") && !printed.contains("use_sie"), "{printed}");
+    for (kind, name) in [("rsa", "rsa"), ("rsa-no-sf", "rsa-no-sf"), ("rsa-no-sie", "rsa-no-sie")] {
+        let text = printed.replacen("kind = \"rsa\"", &format!("kind = \"{kind}\""), 1);
+        let cfg = ExperimentConfig::load(&text, &[], &reg).unwrap();
+        let agent = reg.build_agent(&cfg, &task).unwrap();
+        assert_eq!(agent.name(), name, "kind = {kind}");
+    }
+    // A stale switch in a hand-written file is refused, never obeyed or ignored.
+    let e = ExperimentConfig::load(TOY_RSA, &["algorithm.use_sf=true".into()], &reg).unwrap_err();
+    assert!(e.to_string().contains("use_sf"), "{e}");
+}

@@ -24,6 +24,7 @@ fn filled(capacity: usize, rollouts: usize, len: usize) -> ReplayBuffer {
                 goal: &[-1000.0],
                 next_achieved: &ag,
                 done: false,
+                keep_done: false,
             });
         }
         b.end_rollout();
@@ -90,6 +91,7 @@ fn open_rollout_future_is_bounded_by_newest() {
             goal: &[-1000.0],
             next_achieved: &[v + 1.0],
             done: false,
+            keep_done: false,
         });
     }
     let reward = GoalReward::sparse(SuccessCriterion::L2 { eps: 0.5 });
@@ -101,5 +103,71 @@ fn open_rollout_future_is_bounded_by_newest() {
             // The goal-independent penalty survives relabelling.
             assert!(batch.rewards[i] == -5.0 || batch.rewards[i] == -6.0);
         }
+    }
+}
+
+/// An abort is terminal under every relabelled goal, whatever its penalty (0 included: its extra
+/// reward is then -0.0); a goal-dependent ending is terminal only where the new goal is reached.
+#[test]
+fn an_abort_stays_terminal_under_relabelling_even_without_penalty() {
+    for (keep_done, penalty) in [(true, 0.0f32), (true, 5.0), (false, 0.0)] {
+        let mut b = ReplayBuffer::new(100, dims());
+        for t in 0..10 {
+            let v = t as f32;
+            b.push(&Transition {
+                state: &[v],
+                action: &[0.0],
+                reward: -1.0 - penalty,
+                extra_reward: -penalty,
+                next_state: &[v + 1.0],
+                goal: &[-1000.0],
+                next_achieved: &[v + 1.0],
+                done: true,
+                keep_done,
+            });
+            b.end_rollout();
+        }
+        let reward = GoalReward::sparse(SuccessCriterion::L2 { eps: 0.5 });
+        let mut batch = TransitionBatch::new(256, dims());
+        b.sample(&mut stream(4, "t"), Relabel::Future { k: 4 }, &reward, &mut batch);
+        let mut relabelled = 0;
+        for i in 0..batch.n {
+            // One-step rollouts: a relabelled goal is the transition's own achieved goal, which
+            // counts as reached; so look at the stored-goal rows too.
+            assert!(batch.dones[i] == 0.0 || batch.dones[i] == 1.0, "dones are 0/1 in a batch");
+            if batch.goals[i] == -1000.0 {
+                assert_eq!(batch.dones[i], 1.0, "the stored goal keeps the stored flag");
+            } else {
+                relabelled += 1;
+            }
+        }
+        assert!(relabelled > 100);
+        // Relabel to a goal the transition does not reach: only a goal-independent ending stays.
+        let mut c = ReplayBuffer::new(100, dims());
+        for t in 0..10 {
+            let v = t as f32;
+            c.push(&Transition {
+                state: &[v],
+                action: &[0.0],
+                reward: -1.0 - penalty,
+                extra_reward: -penalty,
+                next_state: &[v + 1.0],
+                goal: &[-1000.0],
+                next_achieved: &[v + 1.0],
+                done: t == 0,
+                keep_done: keep_done && t == 0,
+            });
+        }
+        c.end_rollout();
+        c.sample(&mut stream(5, "t"), Relabel::Future { k: 4 }, &reward, &mut batch);
+        let mut seen = 0;
+        for i in 0..batch.n {
+            if batch.states[i] == 0.0 && batch.goals[i] != -1000.0 && batch.goals[i] != 1.0 {
+                seen += 1;
+                let want = if keep_done { 1.0 } else { 0.0 };
+                assert_eq!(batch.dones[i], want, "keep_done {keep_done}, penalty {penalty}");
+            }
+        }
+        assert!(seen > 0, "no relabelled copy of the first transition to a goal it misses");
     }
 }

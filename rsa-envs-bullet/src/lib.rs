@@ -31,7 +31,7 @@ pub use hand::{
     random_configuration, random_rotation, random_yaw,
 };
 
-pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, add_static_maze, build_scene};
+pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, Surfaces, add_static_maze, build_scene};
 pub use point_maze::{
     POINT_IMAZE, POINT_IMAZE_TRAP, PointMaze, PointMazeConfig, PointMazeFactory, PointMazeTrapConfig,
     point_maze_defaults, point_maze_tasks,

@@ -116,6 +116,67 @@ fn free_motion_follows_the_applied_force() {
     assert!((vx + 0.5 * terminal).abs() < 0.03 * terminal, "reversed speed {vx}");
 }
 
+/// Mean displacement per env step of `m(s)` under uniform random actions, `steps` steps from
+/// the current state.
+fn mean_random_displacement(env: &mut PointMaze, rng: &mut Rng, steps: usize) -> f32 {
+    let mut total = 0.0;
+    for _ in 0..steps {
+        let before = pos(env);
+        let a = [uniform(rng, -1.0, 1.0), uniform(rng, -1.0, 1.0)];
+        env.step(&a).expect("step");
+        let after = pos(env);
+        total += ((after[0] - before[0]).powi(2) + (after[1] - before[1]).powi(2)).sqrt();
+    }
+    total / steps as f32
+}
+
+/// The paper's trap is a place where the agent "struggles to move": under random actions the
+/// mean displacement per step inside a pit is a small fraction of that on the floor (ENV_SPECS:
+/// aim <= 0.1), with the pit's material (its floor's friction) doing it, not a scripted velocity.
+/// The free pit (`pit_friction = 0`) is kept as an option and fails the same bar.
+#[test]
+fn inside_a_trap_the_agent_struggles_to_move() {
+    for (pit_friction, holds) in [(None, true), (Some(0.0), false)] {
+        let mut cfg = PointMazeConfig::trap_default();
+        if let Some(f) = pit_friction {
+            cfg.pit_friction = f;
+        }
+        let (f, mut env) = maze(cfg);
+        let l = f.layout().clone();
+        let mut rng: Rng = stream(11, "displacement");
+        let (mut inside, mut outside) = (0.0, 0.0);
+        for (trap, from) in [((3, 5), (3, 4)), ((1, 1), (1, 2))] {
+            fall_into(&mut env, &l, trap, from);
+            // Let the fall settle, then measure.
+            mean_random_displacement(&mut env, &mut rng, 20);
+            inside += mean_random_displacement(&mut env, &mut rng, 500) / 2.0;
+            assert!(env.is_irreversible());
+            env.set_state(&{
+                let [x, y] = l.cell_center(from.0, from.1);
+                [x, y, 0.0, 0.0]
+            })
+            .expect("start");
+            let mut d = 0.0;
+            // On the floor: restart in the cell every 25 steps so walls and pits play no part.
+            for _ in 0..20 {
+                let [x, y] = l.cell_center(from.0, from.1);
+                env.set_state(&[x, y, 0.0, 0.0]).expect("start");
+                d += mean_random_displacement(&mut env, &mut rng, 25) / 20.0;
+            }
+            outside += d / 2.0;
+        }
+        let ratio = inside / outside;
+        eprintln!(
+            "pit_friction {pit_friction:?}: inside {inside:.5} m/step, outside {outside:.5} m/step, ratio {ratio:.4}"
+        );
+        if holds {
+            assert!(ratio <= 0.1, "the pit does not hold the agent: ratio {ratio}");
+        } else {
+            assert!(ratio > 0.2, "the free pit should let the sphere slide: ratio {ratio}");
+        }
+    }
+}
+
 /// Drives the agent into the pit of `trap` from the neighbouring free cell `from`.
 fn fall_into(env: &mut PointMaze, l: &MazeLayout, trap: (usize, usize), from: (usize, usize)) {
     let [sx, sy] = l.cell_center(from.0, from.1);

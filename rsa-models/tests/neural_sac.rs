@@ -78,6 +78,7 @@ mod neural {
                     goal: &goal,
                     next_achieved: &o2.achieved_goal,
                     done: done > 0.5,
+                    keep_done: false,
                 });
                 steps += 1;
                 if steps >= warmup {

@@ -133,6 +133,7 @@ impl GoalPolicy {
             goal,
             next_achieved: &step.next_obs.achieved_goal,
             done: done > 0.0,
+            keep_done: false,
         });
         Ok((self.train_step()?, done > 0.0))
     }

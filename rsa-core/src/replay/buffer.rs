@@ -15,8 +15,7 @@ pub struct Transition<'a> {
     pub action: &'a [f32],
     /// Reward as stored (used when no relabelling happens).
     pub reward: f32,
-    /// Goal-independent part of the reward (penalties), kept on relabelling; a transition with a
-    /// non-zero extra reward also keeps its `done` flag when relabelled.
+    /// Goal-independent part of the reward (penalties), kept on relabelling.
     pub extra_reward: f32,
     /// Next state `s'`.
     pub next_state: &'a [f32],
@@ -26,7 +25,14 @@ pub struct Transition<'a> {
     pub next_achieved: &'a [f32],
     /// Terminal (no bootstrap).
     pub done: bool,
+    /// The ending does not depend on the goal (RSA's abort, whatever its penalty, even 0): a
+    /// relabelled copy keeps `done`. Otherwise a relabelled copy is terminal only when it
+    /// reaches its new goal.
+    pub keep_done: bool,
 }
+
+/// `dones` entry of a transition that is terminal whatever its goal ([`Transition::keep_done`]).
+const DONE_FOR_ANY_GOAL: f32 = 2.0;
 
 /// A struct-of-arrays ring buffer of transitions grouped into rollouts.
 ///
@@ -190,7 +196,11 @@ impl ReplayBuffer {
         self.next_achieved[i * d.goal..(i + 1) * d.goal].copy_from_slice(t.next_achieved);
         self.rewards[i] = t.reward;
         self.extra[i] = t.extra_reward;
-        self.dones[i] = if t.done { 1.0 } else { 0.0 };
+        self.dones[i] = match (t.done, t.keep_done) {
+            (true, true) => DONE_FOR_ANY_GOAL,
+            (true, false) => 1.0,
+            (false, _) => 0.0,
+        };
         self.rollout_end[i] = u64::MAX;
         self.total += 1;
     }
@@ -257,7 +267,7 @@ impl ReplayBuffer {
                 out.goals[row * d.goal..(row + 1) * d.goal]
                     .copy_from_slice(&self.goals[i * d.goal..(i + 1) * d.goal]);
                 out.rewards[row] = self.rewards[i];
-                out.dones[row] = self.dones[i];
+                out.dones[row] = self.dones[i].min(1.0);
             }
             Some(g_abs) => {
                 let j = self.slot(g_abs);
@@ -265,9 +275,9 @@ impl ReplayBuffer {
                 out.goals[row * d.goal..(row + 1) * d.goal].copy_from_slice(g);
                 let (r, done) = reward.evaluate(ag, g);
                 out.rewards[row] = r + self.extra[i];
-                // A penalised transition (non-zero extra reward) keeps its own terminal flag: its
-                // ending does not depend on the goal (e.g. RSA's abort penalty).
-                let hard = if self.extra[i] != 0.0 { self.dones[i] } else { 0.0 };
+                // A transition whose ending does not depend on the goal (RSA's abort) keeps its
+                // terminal flag under any goal.
+                let hard = if self.dones[i] == DONE_FOR_ANY_GOAL { 1.0 } else { 0.0 };
                 out.dones[row] = done.max(hard);
             }
         }

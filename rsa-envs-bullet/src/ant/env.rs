@@ -4,7 +4,7 @@ use super::factory::Shared;
 use super::model::{ANT_JOINTS, AntGeometry, LEGS, ant_desc, foot_local, joint_limits};
 use super::outline::AntOutline;
 use crate::blow_up::BlowUp;
-use crate::maze::{Cell, add_static_maze};
+use crate::maze::{Cell, Surfaces, add_static_maze};
 use crate::{Error, IDENTITY_ROT, Link, MultiBodyId, MultiBodyState, Real, World, real_to_f32};
 use rand::RngExt;
 use rsa_core::{Env, EnvError, EnvEvent, EnvSpec, Rng};
@@ -69,7 +69,7 @@ impl AntEnv {
         let mut world = World::new_multibody([0.0, 0.0, -Real::from(cfg.gravity)]).map_err(to_env)?;
         world.set_contact_threshold(Real::from(cfg.contact_threshold)).map_err(to_env)?;
         world.set_solver(cfg.solver_iterations, cfg.friction_directions).map_err(to_env)?;
-        add_static_maze(&mut world, &shared.layout).map_err(to_env)?;
+        add_static_maze(&mut world, &shared.layout, Surfaces::default()).map_err(to_env)?;
         let pos = [Real::from(s[0]), Real::from(s[1]), Real::from(s[2])];
         let ant = world.add_multibody(&ant_desc(cfg, pos)).map_err(to_env)?;
         let flat: Vec<Real> = s.iter().map(|&v| Real::from(v)).collect();

@@ -3,8 +3,24 @@
 use super::{MazeLayout, Rect};
 use crate::{BodyId, Error, Real, SphereDesc, World};
 
-/// Friction of floor and walls (contacts multiply it with the agent's).
-const STATIC_FRICTION: Real = 0.5;
+/// Friction coefficients of the static maze surfaces. Bullet's contact friction is the product
+/// of the two bodies' coefficients (clamped to 10), so a surface's value is scaled by the agent's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surfaces {
+    /// The floor around the pits (and the pits' side walls, which are the floor slabs' edges).
+    pub floor: Real,
+    /// The maze's wall blocks.
+    pub wall: Real,
+    /// The pits' lower floors: a high value holds the agent (mud), 0 lets it slide (a free pit).
+    pub pit_floor: Real,
+}
+
+impl Default for Surfaces {
+    /// 0.5 everywhere (Bullet's usual default).
+    fn default() -> Self {
+        Self { floor: 0.5, wall: 0.5, pit_floor: 0.5 }
+    }
+}
 
 /// A built maze world and its agent.
 #[derive(Debug)]
@@ -20,39 +36,44 @@ pub struct MazeScene {
 /// detected from twice that distance (at least 2 cm) so impacts stop at the surface.
 pub fn build_scene(
     layout: &MazeLayout,
+    surfaces: Surfaces,
     gravity: Real,
     agent: &SphereDesc,
     max_step_motion: Real,
 ) -> Result<MazeScene, Error> {
     let mut world = World::new([0.0, 0.0, -gravity])?;
     world.set_contact_threshold((2.0 * max_step_motion).max(0.02))?;
-    add_static_maze(&mut world, layout)?;
+    add_static_maze(&mut world, layout, surfaces)?;
     let agent = world.add_sphere(agent)?;
     Ok(MazeScene { world, agent })
 }
 
 /// The static maze bodies in any world: floor slabs with the pits cut out, the pits' lower
 /// floors, then the merged wall blocks. Returns the ids of the floor slabs (pit floors excluded).
-pub fn add_static_maze(world: &mut World, layout: &MazeLayout) -> Result<Vec<BodyId>, Error> {
+pub fn add_static_maze(
+    world: &mut World,
+    layout: &MazeLayout,
+    surfaces: Surfaces,
+) -> Result<Vec<BodyId>, Error> {
     let t = layout.floor_thickness();
     let mut floors = Vec::new();
     for slab in floor_slabs(layout.bounds(), layout.pits()) {
-        floors.push(add_box(world, &slab, -t, 0.0)?);
+        floors.push(add_box(world, &slab, -t, 0.0, surfaces.floor)?);
     }
     for pit in layout.pits() {
-        add_box(world, pit, -t, -layout.pit_depth())?;
+        add_box(world, pit, -t, -layout.pit_depth(), surfaces.pit_floor)?;
     }
     for wall in layout.walls() {
-        add_box(world, wall, 0.0, layout.wall_height())?;
+        add_box(world, wall, 0.0, layout.wall_height(), surfaces.wall)?;
     }
     Ok(floors)
 }
 
-/// Adds the box `rect x [z0, z1]`.
-fn add_box(world: &mut World, rect: &Rect, z0: f32, z1: f32) -> Result<BodyId, Error> {
+/// Adds the box `rect x [z0, z1]` with the given friction.
+fn add_box(world: &mut World, rect: &Rect, z0: f32, z1: f32, friction: Real) -> Result<BodyId, Error> {
     let [cx, cy] = rect.center();
     let half = [0.5 * rect.width(), 0.5 * rect.height(), 0.5 * (z1 - z0)].map(Real::from);
-    world.add_static_box(half, [cx, cy, 0.5 * (z0 + z1)].map(Real::from), STATIC_FRICTION, 0.0)
+    world.add_static_box(half, [cx, cy, 0.5 * (z0 + z1)].map(Real::from), friction, 0.0)
 }
 
 /// Rectangles covering `bounds` minus the `holes`: the plane is cut along every hole edge, cells

@@ -6,7 +6,7 @@ mod layout;
 mod map;
 mod rect;
 
-pub use builder::{MazeScene, add_static_maze, build_scene};
+pub use builder::{MazeScene, Surfaces, add_static_maze, build_scene};
 pub use cell::Cell;
 pub use layout::MazeLayout;
 pub use map::MazeMap;

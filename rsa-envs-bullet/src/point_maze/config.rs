@@ -1,7 +1,8 @@
 //! [`PointMazeConfig`]: every number of the point maze tasks, with the ENV_SPECS defaults.
 
 use crate::Error;
-use crate::maze::{Cell, MazeLayout, MazeMap};
+use crate::Real;
+use crate::maze::{Cell, MazeLayout, MazeMap, Surfaces};
 use serde::{Deserialize, Serialize};
 
 /// Parameters of a point maze task. `Default` is PointIMaze; [`PointMazeConfig::trap_default`] is
@@ -45,9 +46,20 @@ pub struct PointMazeConfig {
     /// The narrow start `(x, y)` that baselines such as LNT assume (default: (4.8, 2.8), the
     /// paper's initial state; must lie in a free cell).
     pub nominal_start: [f32; 2],
-    /// Friction coefficient of the agent; contacts use its product with the walls' 0.5
-    /// (default: 0.0, a frictionless slide).
+    /// Friction coefficient of the agent; a contact's friction is its product with the
+    /// surface's (default: 1.0, so the surface values below are the contact values).
     pub agent_friction: f32,
+    /// Friction of the floor and the pits' side walls (default: 0.0, a frictionless slide).
+    pub floor_friction: f32,
+    /// Friction of the maze walls (default: 0.0).
+    pub wall_friction: f32,
+    /// Friction of a pit's lower floor (default: 3.0). This is what makes a pit a trap in the
+    /// paper's sense, a place where the agent "struggles to move": Coulomb friction of
+    /// `3.0 x m g` = 29 N exceeds the largest action force (`force_scale x sqrt 2` = 14 N), so
+    /// inside a pit the sphere stops within a few steps and stays, whatever it does (measured:
+    /// docs/bullet.md). 0 gives the free pit of earlier versions, where the sphere slides about
+    /// freely under its lower floor's rim.
+    pub pit_friction: f32,
     /// Gravity in m/s^2, pointing down -z (default: 9.81).
     pub gravity: f32,
 }
@@ -71,7 +83,10 @@ impl Default for PointMazeConfig {
             pit_depth: 0.3,
             spawn_margin: 0.2,
             nominal_start: [4.8, 2.8],
-            agent_friction: 0.0,
+            agent_friction: 1.0,
+            floor_friction: 0.0,
+            wall_friction: 0.0,
+            pit_friction: 3.0,
             gravity: 9.81,
         }
     }
@@ -98,6 +113,15 @@ impl PointMazeConfig {
         self.layout().map(|_| ())
     }
 
+    /// The static surfaces' friction coefficients.
+    pub fn surfaces(&self) -> Surfaces {
+        Surfaces {
+            floor: Real::from(self.floor_friction),
+            wall: Real::from(self.wall_friction),
+            pit_floor: Real::from(self.pit_friction),
+        }
+    }
+
     /// Validates and places the map in world coordinates.
     pub fn layout(&self) -> Result<MazeLayout, Error> {
         let positive = [
@@ -121,12 +145,26 @@ impl PointMazeConfig {
         let non_negative = [
             ("damping", self.damping),
             ("min_episode_separation", self.min_episode_separation),
-            ("agent_friction", self.agent_friction),
             ("spawn_margin", self.spawn_margin),
         ];
         for (field, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(field_err(field, v, "must be a finite number >= 0".into()));
+            }
+        }
+        let frictions = [
+            ("agent_friction", self.agent_friction),
+            ("floor_friction", self.floor_friction),
+            ("wall_friction", self.wall_friction),
+            ("pit_friction", self.pit_friction),
+        ];
+        for (field, v) in frictions {
+            if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
+                return Err(field_err(
+                    field,
+                    v,
+                    "must be in [0, 10] (Bullet clamps contact friction to 10)".into(),
+                ));
             }
         }
         if self.frame_skip == 0 || self.frame_skip > 10_000 {

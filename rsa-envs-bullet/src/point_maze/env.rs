@@ -56,7 +56,8 @@ impl PointMaze {
         // Horizontal components are clipped to the bound each; the fall into a pit is slower.
         let max_motion = Real::from(cfg.speed_bound * std::f32::consts::SQRT_2 * cfg.dt);
         let MazeScene { mut world, agent } =
-            build_scene(&shared.layout, Real::from(cfg.gravity), &desc, max_motion).map_err(to_env)?;
+            build_scene(&shared.layout, cfg.surfaces(), Real::from(cfg.gravity), &desc, max_motion)
+                .map_err(to_env)?;
         let body = BodyState { pos, vel: [Real::from(s[2]), Real::from(s[3]), 0.0] };
         world.set_body_state(agent, &body).map_err(to_env)?;
         Ok((world, agent, body))

@@ -67,17 +67,17 @@ pub(super) fn register(r: &mut Registry) -> Result<(), PluginError> {
     r.add_algorithm::<RsaConfig>(
         "rsa",
         "RSA: informative-goal curriculum (I) + irreversibility detection (psi)",
-        |c, ctx| build(c, ctx, "rsa"),
+        |c, ctx| build(RsaConfig { use_sie: true, use_sf: true, ..c }, ctx, "rsa"),
     )?;
     r.add_algorithm::<RsaNoSie>(
         "rsa-no-sie",
         "RSA ablation: goals and initial states uniform (no I band)",
-        |c, ctx| build(c.0, ctx, "rsa-no-sie"),
+        |c, ctx| build(RsaConfig { use_sie: false, ..c.0 }, ctx, "rsa-no-sie"),
     )?;
     r.add_algorithm::<RsaNoSf>(
         "rsa-no-sf",
         "RSA ablation: no successor features (no abort, no penalty)",
-        |c, ctx| build(c.0, ctx, "rsa-no-sf"),
+        |c, ctx| build(RsaConfig { use_sf: false, ..c.0 }, ctx, "rsa-no-sf"),
     )?;
     Ok(())
 }

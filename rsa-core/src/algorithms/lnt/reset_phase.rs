@@ -28,6 +28,7 @@ impl Lnt {
             goal: &self.g_0,
             next_achieved: &step.next_obs.achieved_goal,
             done: returned,
+            keep_done: false,
         });
         self.cur.t += 1;
         let mut stats = self.pi_r.train_step()?;

@@ -19,6 +19,7 @@ impl R3l {
             goal: &self.no_goal,
             next_achieved: &step.next_obs.achieved_goal,
             done: false,
+            keep_done: false,
         });
         self.cur.t += 1;
         let mut stats = self.pi_p.train_step()?;

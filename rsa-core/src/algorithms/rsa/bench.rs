@@ -45,6 +45,7 @@ pub fn goal_selection_cost(
             goal: &g,
             next_achieved: &g,
             done: false,
+            keep_done: false,
         });
     }
     let mut offered = 0u64;

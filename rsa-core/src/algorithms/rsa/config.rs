@@ -73,8 +73,13 @@ pub struct RsaConfig {
     /// Scale of the explorer bonus in the reset reward (default: 1.0).
     pub bonus_scale: f32,
     /// Ablation switch: with `false`, goals and initial states are drawn uniformly (RSA w/o SIE).
+    /// Set by the algorithm's name (`rsa-no-sie`), never read from or written to a config file,
+    /// so that changing `kind` can never leave a component switched on or off by a stale key.
+    #[serde(skip)]
     pub use_sie: bool,
-    /// Ablation switch: with `false`, no abort and no penalty (RSA w/o SF).
+    /// Ablation switch: with `false`, no abort and no penalty (RSA w/o SF). Set by the
+    /// algorithm's name (`rsa-no-sf`), like `use_sie`.
+    #[serde(skip)]
     pub use_sf: bool,
     /// Forward policy buffer and updates (HER future, k = 4).
     pub forward: GoalPolicyConfig,

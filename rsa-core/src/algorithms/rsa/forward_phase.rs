@@ -45,9 +45,10 @@ impl Rsa {
             goal: &self.cur.g_k,
             next_achieved: &obs.achieved_goal,
             done: true,
+            keep_done: true,
         });
         self.cur.out.push(AgentEvent::Abort { psi: psi[0], lambda3 });
-        self.end_forward(Outcome::Aborted, &obs.achieved_goal);
+        self.end_forward(Outcome::Aborted, Some(&obs.achieved_goal));
         self.switch(Phase::Reset, "abort");
         Ok(true)
     }
@@ -66,7 +67,7 @@ impl Rsa {
             None
         };
         if let Some((outcome, reason)) = ended {
-            self.end_forward(outcome, &step.next_obs.achieved_goal);
+            self.end_forward(outcome, Some(&step.next_obs.achieved_goal));
             self.switch(Phase::Reset, reason);
             self.begin_iteration(&step.next_obs.state);
         }
@@ -74,15 +75,18 @@ impl Rsa {
     }
 
     /// End of a forward rollout: Eq. 3 labels `e = 1` for every `(s_t, g_k)` of a rollout that
-    /// reached `g_k`, else 0; the final achieved goal joins the candidate set `G`.
-    pub(super) fn end_forward(&mut self, outcome: Outcome, final_achieved: &[f32]) {
+    /// reached `g_k`, else 0; the final achieved goal, if given (not for a rollout ended by a
+    /// manual reset), joins the candidate set `G`.
+    pub(super) fn end_forward(&mut self, outcome: Outcome, final_achieved: Option<&[f32]>) {
         let sd = self.task.spec.state_dim;
         let e = if outcome == Outcome::Reached { 1.0 } else { 0.0 };
         for s in self.cur.rollout.chunks_exact(sd) {
             self.b_f.push(s, &self.cur.g_k, e);
         }
         self.cur.rollout.clear();
-        self.candidates.offer(final_achieved, &mut self.rng);
+        if let Some(g) = final_achieved {
+            self.candidates.offer(g, &mut self.rng);
+        }
         self.pi_f.end_rollout();
         self.cur.last = Some(outcome);
     }

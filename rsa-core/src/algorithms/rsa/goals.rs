@@ -7,17 +7,15 @@ use super::{Outcome, Rsa};
 
 impl Rsa {
     /// Returns `(g_k, score, how)`. Rules, in order:
-    /// 1. ablation without SIE: uniform among candidates and task goals (`uniform`);
-    /// 2. the last rollout failed by running out of time: its final achieved goal `m(s_T)`
-    ///    (`failure_endpoint`, Fig. 1 right);
+    /// 1. the last rollout failed by running out of time: its final achieved goal `m(s_T)`
+    ///    (`failure_endpoint`, Fig. 1 right; both ablations keep this rule, as the paper says);
+    /// 2. ablation without SIE: uniform among candidates and task goals (`uniform`);
     /// 3. the last rollout reached its goal and that goal is still informative: reuse it (`reuse`);
     /// 4. uniform among informative candidates (`informative`);
     /// 5. none informative: the candidate whose score is nearest the band (`nearest_band`).
     pub(super) fn get_informative_goal(&mut self, state: &[f32]) -> (Vec<f32>, Option<f32>, &'static str) {
         let gd = self.task.spec.goal_dim;
-        if let Some(Outcome::Failed { final_achieved }) = &self.cur.last
-            && self.cfg.use_sie
-        {
+        if let Some(Outcome::Failed { final_achieved }) = &self.cur.last {
             return (final_achieved.clone(), None, "failure_endpoint");
         }
         // The candidate list: a bounded draw from the reservoir G plus goals from rho_g.

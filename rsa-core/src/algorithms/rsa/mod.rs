@@ -225,6 +225,8 @@ impl Agent for Rsa {
             let reason = if self.cur.t >= self.cfg.t_reset { "t_reset" } else { "informative_state" };
             self.switch(Phase::Forward, reason);
             self.cur.rollout.clear();
+            // The previous rollout's endpoint led to no manual reset before this rollout began.
+            self.candidates.confirm_last();
         }
         if self.cur.phase == Phase::Forward {
             // Alg. 1 line 17: a_t ~ pi_f(a | s_t, g_k).
@@ -254,8 +256,16 @@ impl Agent for Rsa {
     }
 
     fn on_manual_reset(&mut self, obs: &Observation, cause: &ResetCause) -> Result<(), Error> {
-        if *cause != ResetCause::Initial && self.cur.phase == Phase::Forward {
-            self.end_forward(Outcome::Aborted, &obs.achieved_goal);
+        if *cause != ResetCause::Initial {
+            // The stretch that ended in this reset (the running forward rollout, or the last one
+            // and the reset phase after it) ended where the supervisor had to step in: its
+            // endpoint is never a goal, neither as a candidate of G nor as the failure endpoint.
+            if self.cur.phase == Phase::Forward {
+                self.end_forward(Outcome::Aborted, None);
+            } else {
+                self.candidates.retract_last();
+            }
+            self.cur.last = Some(Outcome::Aborted);
         }
         self.pi_r.end_rollout();
         self.pi_f.end_rollout();

@@ -43,6 +43,7 @@ impl Rsa {
             goal: &self.cur.g_k,
             next_achieved: &step.next_obs.achieved_goal,
             done: false,
+            keep_done: false,
         });
         self.cur.t += 1;
         let mut stats = self.pi_r.train_step()?;

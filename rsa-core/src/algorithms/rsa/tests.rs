@@ -248,3 +248,82 @@ fn reset_actions_judged_irreversible_get_the_reset_penalty_when_set() {
         assert_eq!(fb.stats.get("charts/reset_reward"), Some(want), "reset_penalty {reset_penalty:?}");
     }
 }
+
+/// Drives like the trainer's supervisor: a manual reset once the agent has been irreversible for
+/// `patience` steps or a phase ends there. Returns every goal the agent pursued (the goal in
+/// force at each `act`) and the number of manual resets.
+fn drive_supervised(agent: &mut Rsa, env: &mut PointRoom, steps: u64, patience: u64) -> (Vec<Vec<f32>>, u64) {
+    let (mut pursued, mut resets, mut stuck_for) = (vec![], 0, 0);
+    let mut unit = [0.0; 2];
+    for i in 0..steps {
+        let obs = env.observe();
+        agent.act(&obs, &mut unit).unwrap();
+        pursued.push(agent.goal().to_vec());
+        env.step(&unit).unwrap();
+        let next = env.observe();
+        let fb =
+            agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
+        stuck_for = if env.is_irreversible() { stuck_for + 1 } else { 0 };
+        if stuck_for > 0 && (stuck_for >= patience || fb.phase_ended) {
+            env.manual_reset(&mut stream(i, "r")).unwrap();
+            agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
+            resets += 1;
+            stuck_for = 0;
+        }
+    }
+    (pursued, resets)
+}
+
+#[test]
+fn an_endpoint_the_supervisor_had_to_reset_is_never_a_goal() {
+    // Short forward rollouts that often time out inside the corner trap, no abort (psi never
+    // trusted): without the rule, the trap position becomes the next goal (failure endpoint)
+    // and joins G.
+    for use_sie in [true, false] {
+        let cfg = RsaConfig {
+            sf_warmup: u64::MAX,
+            t_forward: 4,
+            t_reset: 4,
+            lambda1: 0.0,
+            lambda2: 1.0,
+            use_sie,
+            ..RsaConfig::default()
+        };
+        let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+        agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+        let trap = PointRoomConfig::with_corner_trap().traps[0];
+        let (pursued, resets) = drive_supervised(&mut agent, &mut env, 6000, 3);
+        assert!(resets > 10, "the trap was rarely entered ({resets}); the test says little");
+        // rho_g excludes the trap, so a goal inside it can only be an endpoint of a rollout.
+        let in_trap = pursued.iter().filter(|g| trap.contains(g[0], g[1])).count();
+        assert_eq!(in_trap, 0, "use_sie {use_sie}: a trap position was pursued for {in_trap} steps");
+        let held = agent.candidates().goals().chunks_exact(2).filter(|g| trap.contains(g[0], g[1])).count();
+        assert_eq!(held, 0, "use_sie {use_sie}: {held} trap positions in G");
+    }
+}
+
+#[test]
+fn without_sie_the_next_goal_after_a_failure_is_still_the_final_achieved_goal() {
+    let cfg = RsaConfig { sf_warmup: u64::MAX, t_forward: 5, use_sie: false, ..RsaConfig::default() };
+    let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    let mut seen = 0;
+    let mut unit = [0.0; 2];
+    for i in 0..500 {
+        let obs = env.observe();
+        agent.act(&obs, &mut unit).unwrap();
+        env.step(&unit).unwrap();
+        let next = env.observe();
+        let k = agent.iteration();
+        agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
+        if agent.iteration() > k && matches!(agent.cur.last, Some(Outcome::Failed { .. })) {
+            assert_eq!(agent.goal(), &next.achieved_goal[..], "next goal is not m(s_T)");
+            seen += 1;
+        }
+        if env.is_irreversible() {
+            env.manual_reset(&mut stream(i, "r")).unwrap();
+            agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
+        }
+    }
+    assert!(seen > 5, "too few failures observed: {seen}");
+}

@@ -81,6 +81,7 @@ impl Rsa {
             goal: &self.cur.g_k,
             next_achieved: &step.next_obs.achieved_goal,
             done: false,
+            keep_done: false,
         });
     }
 
