@@ -10,12 +10,14 @@ use rsa_models::linear::{
 #[test]
 fn logistic_sie_passes_the_kit() {
     check_estimator(&|seed| {
-        Box::new(LogisticSieConfig::default().init(4, 2, seed).unwrap()) as Box<dyn ReachabilityEstimator>
+        Box::new(
+            LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0]).init(4, 2, seed).unwrap(),
+        ) as Box<dyn ReachabilityEstimator>
     })
     .unwrap();
     let rff = LogisticSieConfig {
         features: FeatureMapConfig::RandomFourier(RandomFourierConfig { n_features: 64, lengthscale: 0.5 }),
-        ..LogisticSieConfig::default()
+        ..LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0])
     };
     check_estimator(&|seed| Box::new(rff.init(3, 2, seed).unwrap()) as Box<dyn ReachabilityEstimator>)
         .unwrap();
@@ -24,7 +26,12 @@ fn logistic_sie_passes_the_kit() {
 #[test]
 fn linear_sf_passes_the_kit() {
     check_successor_features(&|seed| {
-        Box::new(LinearSfConfig::default().init(4, 2, seed).unwrap()) as Box<dyn SuccessorFeatures>
+        Box::new(
+            LinearSfConfig::default()
+                .with_input_box(&[0.0, 0.0, -3.0, -3.0, -1.0, -1.0], &[5.0, 3.0, 3.0, 3.0, 1.0, 1.0])
+                .init(4, 2, seed)
+                .unwrap(),
+        ) as Box<dyn SuccessorFeatures>
     })
     .unwrap();
     let forgetting = LinearSfConfig {
@@ -48,15 +55,28 @@ fn linear_rnd_passes_the_kit() {
 #[test]
 fn feature_maps_pass_the_kit() {
     let maps = [
-        (FeatureMapConfig::RbfGrid(RbfGridConfig::default()), 2),
-        (FeatureMapConfig::RbfGrid(RbfGridConfig { normalize: false, ..RbfGridConfig::default() }), 2),
+        (FeatureMapConfig::RbfGrid(RbfGridConfig::over(&[0.0, 0.0], &[5.0, 3.0], &[5, 3])), 2),
+        (
+            FeatureMapConfig::RbfGrid(RbfGridConfig {
+                normalize: false,
+                ..RbfGridConfig::over(&[0.0, 0.0], &[5.0, 3.0], &[5, 3])
+            }),
+            2,
+        ),
         (FeatureMapConfig::RandomFourier(RandomFourierConfig::default()), 5),
         (FeatureMapConfig::Polynomial(PolynomialConfig { degree: 3 }), 3),
         (FeatureMapConfig::Identity(IdentityConfig::default()), 4),
-        (FeatureMapConfig::Pair(PairConfig::default()), 6),
+        (FeatureMapConfig::Pair(maze_pair()), 6),
     ];
     for (cfg, dim) in maps {
         let map = cfg.init(dim, 1).unwrap();
         check_feature_map(map.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", cfg.kind()));
     }
+}
+
+/// The default pair features with the point maze's goal box.
+fn maze_pair() -> rsa_models::linear::PairConfig {
+    let mut p = rsa_models::linear::PairConfig::default();
+    p.resolve_goal_box(&[0.0, 0.0], &[5.0, 3.0], "features");
+    p
 }

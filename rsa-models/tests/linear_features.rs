@@ -63,7 +63,7 @@ fn random_fourier_is_seeded_and_approximates_the_kernel() {
 fn pair_features_match_their_concatenated_form() {
     let cfg = PairConfig {
         difference: Some(Box::new(FeatureMapConfig::Identity(IdentityConfig { bias: false }))),
-        ..PairConfig::default()
+        ..maze_pair()
     };
     let p = cfg.build(4, 2, &mut rsa_core::stream(0, "t")).unwrap();
     assert_eq!(p.output_dim(), 1 + 15 + 15 + 225 + 2);
@@ -82,12 +82,12 @@ fn pair_features_match_their_concatenated_form() {
 
 #[test]
 fn default_pair_config_has_256_features_for_the_point_maze() {
-    assert_eq!(PairConfig::default().output_dim(2), 256);
+    assert_eq!(maze_pair().output_dim(2), 256);
 }
 
 #[test]
 fn configs_round_trip_and_reject_unknown_fields() {
-    let cfg = FeatureMapConfig::Pair(PairConfig::default());
+    let cfg = FeatureMapConfig::Pair(maze_pair());
     let json = serde_json::to_string(&cfg).unwrap();
     assert!(json.contains("\"kind\":\"pair\""), "{json}");
     let back: FeatureMapConfig = serde_json::from_str(&json).unwrap();
@@ -100,19 +100,32 @@ fn configs_round_trip_and_reject_unknown_fields() {
 
 #[test]
 fn validation_names_the_field() {
-    let bad = FeatureMapConfig::RbfGrid(RbfGridConfig { centres: vec![5], ..RbfGridConfig::default() });
+    let bad = FeatureMapConfig::RbfGrid(RbfGridConfig {
+        centres: vec![5],
+        ..RbfGridConfig::over(&[0.0, 0.0], &[5.0, 3.0], &[5, 3])
+    });
     match bad.validate(2, "features") {
         Err(ModelError::InvalidConfig { field, .. }) => assert_eq!(field, "features.centres"),
         other => panic!("expected InvalidConfig, got {other:?}"),
     }
-    let bad = FeatureMapConfig::RbfGrid(RbfGridConfig { width: -1.0, ..RbfGridConfig::default() });
+    let bad = FeatureMapConfig::RbfGrid(RbfGridConfig {
+        width: -1.0,
+        ..RbfGridConfig::over(&[0.0, 0.0], &[5.0, 3.0], &[5, 3])
+    });
     assert!(
         matches!(bad.validate(2, "f"), Err(ModelError::InvalidConfig { field, .. }) if field == "f.width")
     );
-    let pair = PairConfig { state_indices: vec![0, 7], ..PairConfig::default() };
+    let pair = PairConfig { state_indices: vec![0, 7], ..maze_pair() };
     assert!(
         matches!(pair.validate(4, 2, "features"), Err(ModelError::InvalidConfig { field, .. }) if field == "features.state_indices")
     );
-    let pair = PairConfig::default();
+    let pair = maze_pair();
     assert!(pair.validate(4, 3, "features").is_err(), "goal_dim must match state_indices");
+}
+
+/// The default pair features with the point maze's goal box.
+fn maze_pair() -> rsa_models::linear::PairConfig {
+    let mut p = rsa_models::linear::PairConfig::default();
+    p.resolve_goal_box(&[0.0, 0.0], &[5.0, 3.0], "features");
+    p
 }

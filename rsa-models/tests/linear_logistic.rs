@@ -25,7 +25,7 @@ fn identity_sie(l2: f64, tol: f64) -> LogisticSie {
         l2,
         tol,
         max_iter: 50,
-        ..LogisticSieConfig::default()
+        ..LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0])
     };
     cfg.init(3, 1, 0).unwrap()
 }
@@ -160,7 +160,7 @@ fn maze_pairs(n: usize, rng: &mut Rng) -> (Vec<f32>, Vec<f32>, Vec<f32>) {
 fn default_features_separate_reachable_pairs_in_the_i_maze() {
     let mut rng = rsa_core::stream(4, "maze");
     let (s, g, y) = maze_pairs(20_000, &mut rng);
-    let mut sie = LogisticSieConfig::default().init(4, 2, 0).unwrap();
+    let mut sie = LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0]).init(4, 2, 0).unwrap();
     assert_eq!(sie.feature_dim(), 256);
     sie.fit(PairBatch { n: y.len(), states: &s, goals: &g, labels: &y }).unwrap();
     let (hs, hg, hy) = maze_pairs(5_000, &mut rng);
@@ -182,7 +182,7 @@ fn default_features_separate_reachable_pairs_in_the_i_maze() {
 fn predict_cross_matches_pairwise_predict() {
     let mut rng = rsa_core::stream(5, "maze");
     let (s, g, y) = maze_pairs(3_000, &mut rng);
-    let mut sie = LogisticSieConfig::default().init(4, 2, 0).unwrap();
+    let mut sie = LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0]).init(4, 2, 0).unwrap();
     sie.fit(PairBatch { n: y.len(), states: &s, goals: &g, labels: &y }).unwrap();
     let (n_s, n_g) = (7, 5);
     let (states, goals) = (&s[..n_s * 4], &g[..n_g * 2]);
@@ -215,7 +215,7 @@ fn class_balancing_raises_the_minority_class() {
         features: FeatureMapConfig::Identity(IdentityConfig { bias: true }),
         class_balance: true,
         l2: 1e-3,
-        ..LogisticSieConfig::default()
+        ..LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0])
     };
     let mut balanced = cfg.init(3, 1, 0).unwrap();
     balanced.fit(batch).unwrap();
@@ -264,7 +264,10 @@ fn numeric_failures_are_typed_and_recoverable() {
 fn checkpoint_round_trip_is_bit_exact() {
     let mut rng = rsa_core::stream(8, "maze");
     let (s, g, y) = maze_pairs(2_000, &mut rng);
-    let cfg = LogisticSieConfig { max_iter: 3, ..LogisticSieConfig::default() };
+    let cfg = LogisticSieConfig {
+        max_iter: 3,
+        ..LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0])
+    };
     let mut a = cfg.init(4, 2, 0).unwrap();
     a.fit(PairBatch { n: y.len(), states: &s, goals: &g, labels: &y }).unwrap();
     let bytes = a.save_state().unwrap();
@@ -284,7 +287,10 @@ fn checkpoint_round_trip_is_bit_exact() {
 
 #[test]
 fn refit_every_skips_calls() {
-    let cfg = LogisticSieConfig { refit_every: 3, ..LogisticSieConfig::default() };
+    let cfg = LogisticSieConfig {
+        refit_every: 3,
+        ..LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0])
+    };
     let mut sie = cfg.init(4, 2, 0).unwrap();
     let mut rng = rsa_core::stream(9, "maze");
     let (s, g, y) = maze_pairs(200, &mut rng);

@@ -200,11 +200,12 @@ fn psi_in_the_trap_is_far_below_psi_in_the_open() {
     let (s, a, phi, nx, na) = trap_room_data(n);
     let dones = vec![0.0; n];
     let cfg = LinearSfConfig {
+        input_indices: Some(vec![0, 1]),
         features: FeatureMapConfig::RbfGrid(RbfGridConfig {
             low: vec![0.0, 0.0],
             high: vec![1.0, 1.0],
             centres: vec![12, 12],
-            ..RbfGridConfig::default()
+            ..RbfGridConfig::over(&[0.0, 0.0], &[5.0, 3.0], &[5, 3])
         }),
         memory: LstdMemory::Window { len: n },
         ..LinearSfConfig::default()

@@ -95,7 +95,7 @@ pub fn run(quick: bool) -> LinearBenchReport {
     let mut rng = rsa_core::stream(0, "linear/bench");
     let (n_fit, reps) = if quick { (5_000, 3) } else { (50_000, 5) };
     let (s, g, y) = synthetic_pairs(n_fit, &mut rng);
-    let cfg = LogisticSieConfig::default();
+    let cfg = LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0]);
     let sie = cfg.init(4, 2, 0).expect("default SIE config is valid");
     let d = sie.feature_dim();
     let batch = PairBatch { n: n_fit, states: &s, goals: &g, labels: &y };
@@ -112,10 +112,8 @@ pub fn run(quick: bool) -> LinearBenchReport {
     // LSTD at d = 256: a 16 x 16 RBF grid of positions.
     let n_sf = if quick { 2_000 } else { 20_000 };
     let sf_cfg = LinearSfConfig {
-        features: FeatureMapConfig::RbfGrid(RbfGridConfig {
-            centres: vec![16, 16],
-            ..RbfGridConfig::default()
-        }),
+        input_indices: Some(vec![0, 1]),
+        features: FeatureMapConfig::RbfGrid(RbfGridConfig::over(&[0.0, 0.0], &[5.0, 3.0], &[16, 16])),
         memory: LstdMemory::Window { len: n_sf },
         ..LinearSfConfig::default()
     };

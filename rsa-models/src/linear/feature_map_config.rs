@@ -1,13 +1,14 @@
 //! The serialisable choice of feature map (`kind = "rbf_grid" | "random_fourier" | "polynomial" |
-//! "identity" | "pair"`) and its validation.
+//! "identity" | "pair" | "blocks"`) and its validation.
 
 use rsa_core::{FeatureMap, ModelError, Rng};
 use serde::{Deserialize, Serialize};
 
+use super::blocks::{Block, Blocks};
 use super::pair_features::{PAIR_MAX_GOAL_DIM, PairBlocks, PairFeatures};
 use super::rbf_grid::{RBF_MAX_CENTRES, RBF_MAX_DIM};
 use super::util::invalid;
-use super::{Identity, Polynomial, RandomFourier, RbfGrid};
+use super::{Identity, Polynomial, RandomFourier, RbfGrid, Selected};
 
 /// Largest feature dimension any map may produce (keeps `d x d` solves sane).
 pub const MAX_FEATURES: usize = 8192;
@@ -26,6 +27,43 @@ pub enum FeatureMapConfig {
     Identity(IdentityConfig),
     /// Features of a `(state, goal)` pair ([`PairFeatures`]); input rows are `[s, g]`.
     Pair(PairConfig),
+    /// Concatenated blocks, each a map of chosen coordinates, optionally times a map of others
+    /// ([`Blocks`]).
+    Blocks(BlocksConfig),
+}
+
+/// Parameters of [`Blocks`]: e.g. for `psi(s, a)` on the point maze's `[x, y, vx, vy, ax, ay]`,
+/// a fine RBF grid of the position plus a coarse one times `(vx, vy, ax, ay)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BlocksConfig {
+    /// The blocks, concatenated in order.
+    pub blocks: Vec<BlockConfig>,
+}
+
+/// One block of a [`BlocksConfig`]: `map(x[indices])`, optionally `(x) times.map(x[times.indices])`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BlockConfig {
+    /// Input coordinates the block's map sees.
+    pub indices: Vec<usize>,
+    /// The block's map (any kind but `pair` and `blocks`).
+    pub map: Box<FeatureMapConfig>,
+    /// A factor: the block is the tensor product of both maps (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub times: Option<FactorConfig>,
+}
+
+/// The factor of a product [`BlockConfig`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FactorConfig {
+    /// Input coordinates the factor's map sees (default: every coordinate the block's own map
+    /// does not see, e.g. velocity and action beside a position grid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub indices: Option<Vec<usize>>,
+    /// The factor's map (any kind but `pair` and `blocks`).
+    pub map: Box<FeatureMapConfig>,
 }
 
 impl Default for FeatureMapConfig {
@@ -39,9 +77,13 @@ impl Default for FeatureMapConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RbfGridConfig {
-    /// Lower corner of the box (default: `[0, 0]`, the point maze's goal box).
+    /// Lower corner of the box (default: empty, i.e. the task's bounds of the coordinates the
+    /// grid sees, filled in when the model is built for a task; see
+    /// [`FeatureMapConfig::resolve_box`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub low: Vec<f32>,
-    /// Upper corner of the box (default: `[5, 3]`).
+    /// Upper corner of the box (default: empty, the task's bounds).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub high: Vec<f32>,
     /// Centres per dimension, placed at cell centres (default: `[5, 3]`, one per maze cell).
     pub centres: Vec<usize>,
@@ -53,7 +95,24 @@ pub struct RbfGridConfig {
 
 impl Default for RbfGridConfig {
     fn default() -> Self {
-        Self { low: vec![0.0, 0.0], high: vec![5.0, 3.0], centres: vec![5, 3], width: 0.6, normalize: true }
+        Self { low: vec![], high: vec![], centres: vec![5, 3], width: 0.6, normalize: true }
+    }
+}
+
+impl FactorConfig {
+    /// The coordinates the factor sees in an input of `input_dim`, beside a block on `block`.
+    pub fn indices_for(&self, block: &[usize], input_dim: usize) -> Vec<usize> {
+        match &self.indices {
+            Some(i) => i.clone(),
+            None => (0..input_dim).filter(|j| !block.contains(j)).collect(),
+        }
+    }
+}
+
+impl RbfGridConfig {
+    /// A grid over the box `[low, high]` with `centres` per dimension, other fields default.
+    pub fn over(low: &[f32], high: &[f32], centres: &[usize]) -> Self {
+        Self { low: low.to_vec(), high: high.to_vec(), centres: centres.to_vec(), ..Self::default() }
     }
 }
 
@@ -217,6 +276,7 @@ impl FeatureMapConfig {
             FeatureMapConfig::Polynomial(_) => "polynomial",
             FeatureMapConfig::Identity(_) => "identity",
             FeatureMapConfig::Pair(_) => "pair",
+            FeatureMapConfig::Blocks(_) => "blocks",
         }
     }
 
@@ -229,6 +289,18 @@ impl FeatureMapConfig {
             FeatureMapConfig::Polynomial(c) => Polynomial::count(input_dim, c.degree),
             FeatureMapConfig::Identity(c) => input_dim + usize::from(c.bias),
             FeatureMapConfig::Pair(c) => c.output_dim(c.state_indices.len()),
+            FeatureMapConfig::Blocks(c) => c
+                .blocks
+                .iter()
+                .map(|b| {
+                    let f = b.map.output_dim(b.indices.len());
+                    let h = b
+                        .times
+                        .as_ref()
+                        .map_or(1, |t| t.map.output_dim(t.indices_for(&b.indices, input_dim).len()));
+                    f.saturating_mul(h)
+                })
+                .fold(0usize, usize::saturating_add),
         }
     }
 
@@ -246,6 +318,16 @@ impl FeatureMapConfig {
                         "rbf_grid",
                         &format!(
                             "rbf_grid supports at most {RBF_MAX_DIM} inputs, got {input_dim}; select fewer or use random_fourier"
+                        ),
+                    ));
+                }
+                if c.low.is_empty() && c.high.is_empty() {
+                    return Err(invalid(
+                        &format!("{field}.low"),
+                        "[]",
+                        &format!(
+                            "a box of {input_dim} values: it is the task's bounds when the model is built \
+                             for a task (the registry does that), else set low and high"
                         ),
                     ));
                 }
@@ -302,6 +384,45 @@ impl FeatureMapConfig {
                 }
             }
             FeatureMapConfig::Identity(_) => {}
+            FeatureMapConfig::Blocks(c) => {
+                if c.blocks.is_empty() {
+                    return Err(invalid(&format!("{field}.blocks"), "[]", "at least one block"));
+                }
+                for (i, b) in c.blocks.iter().enumerate() {
+                    let parts = std::iter::once((format!("{field}.blocks[{i}]"), b.indices.clone(), &b.map))
+                        .chain(b.times.iter().map(|t| {
+                            (
+                                format!("{field}.blocks[{i}].times"),
+                                t.indices_for(&b.indices, input_dim),
+                                &t.map,
+                            )
+                        }));
+                    for (path, indices, map) in parts {
+                        if indices.is_empty() || indices.len() > super::MAX_SELECTED {
+                            return Err(invalid(
+                                &format!("{path}.indices"),
+                                format!("{indices:?}"),
+                                &format!("1..={} indices into the input", super::MAX_SELECTED),
+                            ));
+                        }
+                        if let Some(&bad) = indices.iter().find(|&&j| j >= input_dim) {
+                            return Err(invalid(
+                                &format!("{path}.indices"),
+                                bad,
+                                &format!("indices < input_dim = {input_dim}"),
+                            ));
+                        }
+                        if matches!(**map, FeatureMapConfig::Pair(_) | FeatureMapConfig::Blocks(_)) {
+                            return Err(invalid(
+                                &format!("{path}.map.kind"),
+                                map.kind(),
+                                "rbf_grid, random_fourier, polynomial or identity",
+                            ));
+                        }
+                        map.validate(indices.len(), &format!("{path}.map"))?;
+                    }
+                }
+            }
             FeatureMapConfig::Pair(c) => {
                 let gd = c.state_indices.len();
                 if input_dim <= gd {
@@ -336,6 +457,22 @@ impl FeatureMapConfig {
             FeatureMapConfig::Pair(c) => {
                 let gd = c.state_indices.len();
                 Box::new(c.build(input_dim - gd, gd, rng)?)
+            }
+            FeatureMapConfig::Blocks(c) => {
+                let mut blocks = Vec::with_capacity(c.blocks.len());
+                for b in &c.blocks {
+                    let map = Selected::new(input_dim, b.indices.clone(), b.map.build(b.indices.len(), rng)?);
+                    let times = match &b.times {
+                        Some(t) => {
+                            let idx = t.indices_for(&b.indices, input_dim);
+                            let n = idx.len();
+                            Some(Selected::new(input_dim, idx, t.map.build(n, rng)?))
+                        }
+                        None => None,
+                    };
+                    blocks.push(Block { map, times });
+                }
+                Box::new(Blocks::new(input_dim, blocks))
             }
         })
     }

@@ -5,7 +5,9 @@ use serde::{Deserialize, Serialize};
 
 use super::selected::MAX_SELECTED;
 use super::util::invalid;
-use super::{FeatureMapConfig, LinearSf, RbfGridConfig};
+use super::{
+    BlockConfig, BlocksConfig, FactorConfig, FeatureMapConfig, IdentityConfig, LinearSf, RbfGridConfig,
+};
 
 /// How the LSTD statistics follow the changing reset policy.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -26,17 +28,20 @@ pub enum LstdMemory {
     },
 }
 
-/// Parameters of [`LinearSf`]. Defaults suit the point maze: features are normalised RBFs of the
-/// position `(x, y)` (state indices 0 and 1) on a 20 x 12 grid (0.25 m spacing, 240 features) over
-/// the 5 x 3 m interior, fine enough to resolve the 0.6 m trap pits.
+/// Parameters of [`LinearSf`]. The default is `psi(s, a)` as in Eq. 4, over the whole `[s, a]`:
+/// normalised RBFs of the position `(x, y)` (coordinates 0 and 1, `m(s)` of the maze and arena
+/// tasks) on a 20 x 12 grid over the task's bounds (0.25 m spacing on the 5 x 3 m point maze, fine
+/// enough to resolve its 0.6 m pits), plus a 10 x 6 grid of the position times every other
+/// coordinate (velocity and action), so that per region `psi` is an affine function of where the
+/// agent is heading and what it does: 240 + 60 x 4 = 480 features on the point maze.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LinearSfConfig {
     /// Discount factor (default: 0.99).
     pub gamma: f64,
-    /// Coordinates of `[s, a]` fed to the feature map; `None` = all (default: `[0, 1]`).
+    /// Coordinates of `[s, a]` fed to the feature map; `None` = all (default: all).
     pub input_indices: Option<Vec<usize>>,
-    /// Feature map of the selected coordinates (default: `rbf_grid` 20 x 12 over `[0, 5] x [0, 3]`).
+    /// Feature map of the selected coordinates (default: `blocks`, see above; boxes from the task).
     pub features: FeatureMapConfig,
     /// Ridge added to the (averaged) LSTD matrix (default: 1e-8). Keep it small: the matrix's
     /// eigenvalues scale like `(1 - gamma) x` a feature's share of the data (1e-5 for a rarely
@@ -56,10 +61,29 @@ impl Default for LinearSfConfig {
     fn default() -> Self {
         Self {
             gamma: 0.99,
-            input_indices: Some(vec![0, 1]),
-            features: FeatureMapConfig::RbfGrid(RbfGridConfig {
-                centres: vec![10, 6],
-                ..RbfGridConfig::default()
+            input_indices: None,
+            features: FeatureMapConfig::Blocks(BlocksConfig {
+                blocks: vec![
+                    BlockConfig {
+                        indices: vec![0, 1],
+                        map: Box::new(FeatureMapConfig::RbfGrid(RbfGridConfig {
+                            centres: vec![20, 12],
+                            ..RbfGridConfig::default()
+                        })),
+                        times: None,
+                    },
+                    BlockConfig {
+                        indices: vec![0, 1],
+                        map: Box::new(FeatureMapConfig::RbfGrid(RbfGridConfig {
+                            centres: vec![10, 6],
+                            ..RbfGridConfig::default()
+                        })),
+                        times: Some(FactorConfig {
+                            indices: None,
+                            map: Box::new(FeatureMapConfig::Identity(IdentityConfig { bias: false })),
+                        }),
+                    },
+                ],
             }),
             ridge: 1e-8,
             memory: LstdMemory::Window { len: 20_000 },

@@ -2,7 +2,9 @@
 //! estimator `I(s, g)`, LSTD successor features and a linear RND explorer.
 
 pub mod bench;
+mod blocks;
 mod dense;
+mod feature_box;
 mod feature_map_config;
 mod identity;
 mod irls;
@@ -19,9 +21,10 @@ mod rbf_grid;
 mod selected;
 mod util;
 
+pub use blocks::{Block, Blocks};
 pub use feature_map_config::{
-    FeatureMapConfig, IdentityConfig, MAX_FEATURES, PairConfig, PolynomialConfig, RandomFourierConfig,
-    RbfGridConfig,
+    BlockConfig, BlocksConfig, FactorConfig, FeatureMapConfig, IdentityConfig, MAX_FEATURES, PairConfig,
+    PolynomialConfig, RandomFourierConfig, RbfGridConfig,
 };
 pub use identity::Identity;
 pub use irls::IrlsReport;

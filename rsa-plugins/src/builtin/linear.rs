@@ -30,16 +30,18 @@ pub(super) fn register(r: &mut Registry) -> Result<(), PluginError> {
     r.add_estimator::<LogisticSieConfig>(
         "logistic-sie",
         "L2 logistic regression on pair features, IRLS with faer",
-        |c, ctx| {
+        |mut c, ctx| {
             let s = &ctx.task.spec;
+            c.resolve_box(s);
             Ok(Box::new(c.init(s.state_dim, s.goal_dim, ctx.seed).map_err(|e| model_err("estimator", e))?))
         },
     )?;
     r.add_successor_features::<LinearSfConfig>(
         "linear-sf",
         "psi = w . f(s, a) by ridge LSTD(0) with faer",
-        |c, ctx| {
+        |mut c, ctx| {
             let s = &ctx.task.spec;
+            c.resolve_box(s);
             Ok(Box::new(
                 c.init(s.state_dim, s.action_dim, ctx.seed)
                     .map_err(|e| model_err("successor_features", e))?,
@@ -56,9 +58,10 @@ pub(super) fn register(r: &mut Registry) -> Result<(), PluginError> {
     macro_rules! map {
         ($name:literal, $desc:literal, $cfg:ty, $variant:ident) => {
             r.add_feature_map::<$cfg>($name, $desc, |c, ctx| {
-                FeatureMapConfig::$variant(c)
-                    .init(ctx.task.spec.state_dim, ctx.seed)
-                    .map_err(|e| model_err("features", e))
+                let s = &ctx.task.spec;
+                let mut map = FeatureMapConfig::$variant(c);
+                map.resolve_box(&s.state_low, &s.state_high, "features");
+                map.init(s.state_dim, ctx.seed).map_err(|e| model_err("features", e))
             })?;
         };
     }
