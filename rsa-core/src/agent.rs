@@ -73,6 +73,10 @@ pub enum AgentEvent {
         psi: f32,
         /// The threshold in force.
         lambda3: f32,
+        /// The state `s_t` at which the test fired (for diagnostics such as `rsa diagnose`; empty
+        /// in runs written before it was recorded).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        state: Vec<f32>,
     },
 }
 

@@ -112,10 +112,10 @@ fn forward_action_is_aborted_when_reset_value_falls_below_q_min() {
     assert!(log[..first_abort].iter().all(|(s, _, _)| s[0] <= 0.7), "no abort before the unsafe region");
     assert_eq!(*acted, Phase::Reset, "the reset policy acts in the aborted step");
     let abort = fb.events.iter().find_map(|e| match e {
-        AgentEvent::Abort { psi, lambda3 } => Some((*psi, *lambda3)),
+        AgentEvent::Abort { psi, lambda3, state: at } => Some((*psi, *lambda3, at.clone())),
         _ => None,
     });
-    assert_eq!(abort, Some((-100.0, -20.0)));
+    assert_eq!(abort, Some((-100.0, -20.0, state.clone())), "the abort records the state it fired at");
     assert!(fb.phase_ended);
     assert_eq!(agent.aborts(), 1);
 }

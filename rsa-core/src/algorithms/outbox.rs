@@ -25,6 +25,12 @@ impl Outbox {
         self.push(AgentEvent::GoalSelected { iteration, goal: goal.to_vec(), score, how: how.into() });
     }
 
+    /// Records an abort by the irreversibility test at `state` (`psi <= lambda3`; LNT logs its
+    /// `Q_reset` and `q_min` in the same two fields).
+    pub(crate) fn aborted(&mut self, psi: f32, lambda3: f32, state: &[f32]) {
+        self.push(AgentEvent::Abort { psi, lambda3, state: state.to_vec() });
+    }
+
     /// Switches `phase` to `to` (recorded with `reason`), restarts the phase clock `t` and marks
     /// the phase as ended.
     pub(crate) fn switch(&mut self, phase: &mut Phase, t: &mut u64, to: Phase, reason: &str) {

@@ -3,7 +3,7 @@
 //! and hands control to the reset policy (LNT Sec. 4, "early aborts").
 
 use super::Lnt;
-use crate::{AgentEvent, Error, ModelError, Observation, Phase, Stats, StepRecord};
+use crate::{Error, ModelError, Observation, Phase, Stats, StepRecord};
 
 impl Lnt {
     /// The reset critic's value of the forward action, or `None` while it is not trusted
@@ -33,7 +33,7 @@ impl Lnt {
         }
         self.cur.aborts += 1;
         // `Abort` reuses RSA's event: here `psi` carries Q_reset and `lambda3` carries q_min.
-        self.cur.out.push(AgentEvent::Abort { psi: q, lambda3: self.cfg.q_min });
+        self.cur.out.aborted(q, self.cfg.q_min, &obs.state);
         self.pi_f.end_rollout();
         self.cur.attempts = 0;
         self.switch(Phase::Reset, "abort");

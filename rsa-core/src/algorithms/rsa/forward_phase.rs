@@ -3,7 +3,7 @@
 //! for `I` at its end (Eq. 3).
 
 use super::{AbortThreshold, Outcome, Rsa};
-use crate::{AgentEvent, Error, Observation, Phase, Stats, StepRecord, Transition};
+use crate::{Error, Observation, Phase, Stats, StepRecord, Transition};
 
 impl Rsa {
     /// The `lambda3` in force, or `None` while `psi` is not trusted yet (warm-up, ablation).
@@ -46,7 +46,7 @@ impl Rsa {
             next_achieved: &obs.achieved_goal,
             done: true,
         });
-        self.cur.out.push(AgentEvent::Abort { psi: psi[0], lambda3 });
+        self.cur.out.aborted(psi[0], lambda3, &obs.state);
         self.end_forward(Outcome::Aborted, &obs.achieved_goal);
         self.switch(Phase::Reset, "abort");
         Ok(true)

@@ -159,7 +159,7 @@ fn forward_phase_aborts_when_psi_falls_below_lambda3() {
     assert!(
         events
             .iter()
-            .any(|e| matches!(e, AgentEvent::Abort { psi, lambda3 } if *psi == 0.0 && *lambda3 == 0.5))
+            .any(|e| matches!(e, AgentEvent::Abort { psi, lambda3, state } if *psi == 0.0 && *lambda3 == 0.5 && state[..] == [0.65, 0.5]))
     );
     // The penalty transition went to pi_f's buffer as a terminal transition.
     assert_eq!(agent.pi_f.buffer().len(), 1);
