@@ -1,5 +1,58 @@
 //! An optional window into an agent's learnt models (`I`, `psi`, thresholds) for pictures and
-//! diagnostics such as `rsa viz`; agents without such models keep the default `None`.
+//! diagnostics such as `rsa viz` and `rsa diagnose`; agents without such models keep the default
+//! `None`.
+
+use crate::{GoalReward, Relabel, ReplayBuffer, Rng, SuccessCriterion, TransitionBatch};
+
+/// Which of an agent's replay buffers [`AgentProbe::sample_buffer`] reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProbeBuffer {
+    /// The reset policy's buffer `B_r`: its actions are `a ~ pi_r`, the pairs of Eq. 4.
+    Reset,
+    /// The forward policy's buffer: its actions are `a ~ pi_f`, the pairs Alg. 1 line 18 tests
+    /// (RSA's also holds the aborted, never executed actions).
+    Forward,
+}
+
+/// Transitions read from a replay buffer by [`AgentProbe::sample_buffer`], as recorded.
+///
+/// # Shapes
+/// `states`, `next_states`: `n x S`; `actions`: `n x A` (policy units), row-major.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BufferRows {
+    /// Rows.
+    pub n: usize,
+    /// States `s`.
+    pub states: Vec<f32>,
+    /// The recorded actions `a`.
+    pub actions: Vec<f32>,
+    /// Next states `s'`.
+    pub next_states: Vec<f32>,
+}
+
+impl BufferRows {
+    /// Up to `n` rows of `buffer`: every row, oldest first, when it holds at most `n`; else `n`
+    /// rows drawn uniformly with replacement. `None` when the buffer is empty or `n = 0`.
+    pub fn from_buffer(buffer: &ReplayBuffer, n: usize, rng: &mut Rng) -> Option<Self> {
+        if buffer.is_empty() || n == 0 {
+            return None;
+        }
+        let mut batch = TransitionBatch::new(n.min(buffer.len()), buffer.dims());
+        if n >= buffer.len() {
+            buffer.recent(&mut batch);
+        } else {
+            let as_stored = GoalReward::sparse(SuccessCriterion::L2 { eps: 0.0 });
+            buffer.sample(rng, Relabel::None, &as_stored, &mut batch);
+        }
+        Some(Self {
+            n: batch.n,
+            states: batch.states,
+            actions: batch.actions,
+            next_states: batch.next_states,
+        })
+    }
+}
 
 /// Batched read access to the models behind an agent's decisions.
 ///
@@ -34,6 +87,14 @@ pub trait AgentProbe {
     /// The abort threshold `lambda3` on `psi` in force now, or `None` while it is not used
     /// (warm-up, ablation, or no such rule).
     fn abort_threshold(&self) -> Option<f32> {
+        None
+    }
+
+    /// Up to `n` recorded transitions of one of the agent's replay buffers (see
+    /// [`BufferRows::from_buffer`]), for checking `psi` on the states and actions the agent met;
+    /// `None` (the default) when the agent has no such buffer or it is empty.
+    fn sample_buffer(&self, buffer: ProbeBuffer, n: usize, rng: &mut Rng) -> Option<BufferRows> {
+        let _ = (buffer, n, rng);
         None
     }
 }

@@ -26,7 +26,7 @@ pub mod testing;
 pub mod trainer;
 
 pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, assert_send};
-pub use agent_probe::{AgentProbe, assert_probe_shapes};
+pub use agent_probe::{AgentProbe, BufferRows, ProbeBuffer, assert_probe_shapes};
 pub use checkpoint::{Checkpoint, bytes_b64, from_bytes, to_bytes};
 pub use data_request::DataRequest;
 pub use env::{Env, EnvEvent, EnvFactory, Episode, Observation};

@@ -1,8 +1,9 @@
 //! [`AgentProbe`] for RSA: `I` is the state information estimator, `psi` the reset policy's
-//! successor features, `lambda3` the threshold the abort test uses right now.
+//! successor features, `lambda3` the threshold the abort test uses right now; the buffers are
+//! `pi_r`'s `B_r` and `pi_f`'s.
 
 use super::Rsa;
-use crate::{AgentProbe, assert_probe_shapes};
+use crate::{AgentProbe, BufferRows, ProbeBuffer, Rng, assert_probe_shapes};
 
 impl AgentProbe for Rsa {
     fn state_dim(&self) -> usize {
@@ -33,5 +34,13 @@ impl AgentProbe for Rsa {
 
     fn abort_threshold(&self) -> Option<f32> {
         self.lambda3()
+    }
+
+    fn sample_buffer(&self, buffer: ProbeBuffer, n: usize, rng: &mut Rng) -> Option<BufferRows> {
+        let b = match buffer {
+            ProbeBuffer::Reset => self.pi_r.buffer(),
+            ProbeBuffer::Forward => self.pi_f.buffer(),
+        };
+        BufferRows::from_buffer(b, n, rng)
     }
 }
