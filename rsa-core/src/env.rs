@@ -69,6 +69,15 @@ pub trait Env: Send {
     /// Ground truth: the system is in an irreversible state (pit, dropped object).
     fn is_irreversible(&self) -> bool;
 
+    /// Ground truth for an arbitrary full state: what [`Env::is_irreversible`] would say with the
+    /// system in `state`, where the task can tell from the state alone. `None` (the default) when
+    /// it cannot; diagnostics then put the system there and step it (`rsa diagnose`). Like
+    /// `is_irreversible`, for the supervisor, metrics and diagnostics only.
+    fn is_irreversible_state(&self, state: &[f32]) -> Option<bool> {
+        let _ = state;
+        None
+    }
+
     /// Puts the system into a full state (used for evaluation episodes and tests).
     fn set_state(&mut self, state: &[f32]) -> Result<(), EnvError>;
 

@@ -123,12 +123,18 @@ fn falling_into_a_pit_is_irreversible_under_any_actions() {
             let [x, y] = layout.cell_center(r, c);
             env.set_state(&placed(&env, x, y, 0.75)).expect("above the pit");
             assert!(!env.is_irreversible(), "above the rim is not yet irreversible");
+            assert_eq!(env.is_irreversible_state(&env.observe().state), Some(false), "the state says so too");
             let mut t = 0;
             while !env.is_irreversible() {
                 env.step(&[0.0; 8]).expect("fall");
                 t += 1;
                 assert!(t < 100, "cell {cell}: the ant did not fall into pit ({r}, {c})");
             }
+            assert_eq!(
+                env.is_irreversible_state(&env.observe().state),
+                Some(true),
+                "in the pit, by its state"
+            );
             let mut rng = stream(r as u64 * 10 + c as u64, "ant/pit");
             let mut a = [0.0f32; 8];
             for t in 0..3000 {

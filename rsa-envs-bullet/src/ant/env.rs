@@ -289,6 +289,13 @@ impl Env for AntEnv {
         z < 0.0 && self.shared.layout.over_pit(x, y)
     }
 
+    /// As [`Env::is_irreversible`], from the state's torso position (`state[0..3]`). `None` for
+    /// a state of the wrong length.
+    fn is_irreversible_state(&self, state: &[f32]) -> Option<bool> {
+        (state.len() == ANT_STATE_DIM)
+            .then(|| state[2] < 0.0 && self.shared.layout.over_pit(state[0], state[1]))
+    }
+
     /// Rebuilds the world (so what follows does not depend on the history) with the ant in the
     /// given 29-value state. Rejects wrong lengths, non-finite values, a torso outside the
     /// interior, inside a wall or below the floor away from a pit, and a zero quaternion; the

@@ -160,6 +160,13 @@ impl Env for PointMaze {
         z < 0.0 && self.shared.layout.over_pit(x, y)
     }
 
+    /// The centre over a pit opening: the sphere is in the pit or falling into it (its height is
+    /// not part of the state, and no floor holds a centre over the opening). `None` for a state
+    /// of the wrong length.
+    fn is_irreversible_state(&self, state: &[f32]) -> Option<bool> {
+        (state.len() == 4).then(|| self.shared.layout.over_pit(state[0], state[1]))
+    }
+
     /// Rebuilds the world (so what follows does not depend on the history) with the agent on the
     /// floor at `(x, y)`; velocities are clipped to the speed bound. Rejects wrong lengths,
     /// non-finite values and positions outside the interior or inside a wall.
@@ -228,5 +235,30 @@ mod tests {
         env.manual_reset(&mut rng).expect("reset");
         env.step(&[0.5, 0.5]).expect("steps again");
         assert!(!env.is_irreversible());
+    }
+
+    #[test]
+    fn state_labels_mark_the_pit_openings_only_and_agree_with_the_physics() {
+        let f = PointMazeFactory::new("point-imaze-trap", PointMazeConfig::trap_default()).expect("factory");
+        let mut env = f.make_maze().expect("env");
+        // The bottom-right trap cell (4..5, 0..1) holds the 0.6 m pit (4.2..4.8, 0.2..0.8).
+        assert_eq!(env.is_irreversible_state(&[4.5, 0.5, 0.0, 0.0]), Some(true), "over the pit");
+        assert_eq!(env.is_irreversible_state(&[4.1, 0.5, 0.0, 0.0]), Some(false), "the trap cell's rim");
+        assert_eq!(env.is_irreversible_state(&[0.1, 0.1, 0.0, 0.0]), Some(false), "a dead-end corner");
+        assert_eq!(env.is_irreversible_state(&[4.5, 0.5]), None, "wrong length");
+        // Placed over the pit, the sphere drops in: the observed state is labelled as the env judges it.
+        env.set_state(&[4.5, 0.5, 0.0, 0.0]).expect("set");
+        for _ in 0..10 {
+            env.step(&[0.0, 0.0]).expect("step");
+        }
+        assert!(env.is_irreversible());
+        assert_eq!(env.is_irreversible_state(&env.observe().state), Some(true));
+        // Pushed into the dead-end corner, it stays reversible.
+        env.set_state(&[0.3, 0.3, 0.0, 0.0]).expect("set");
+        for _ in 0..20 {
+            env.step(&[-1.0, -1.0]).expect("step");
+        }
+        assert!(!env.is_irreversible());
+        assert_eq!(env.is_irreversible_state(&env.observe().state), Some(false));
     }
 }
