@@ -8,6 +8,7 @@ pub use rsa_core as core;
 pub use rsa_envs_bullet as envs;
 pub use rsa_models as models;
 pub use rsa_plugins as plugins;
+pub mod diagnose;
 pub mod plot;
 pub mod render;
 pub mod render_hand;

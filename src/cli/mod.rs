@@ -3,6 +3,7 @@
 
 mod bench;
 mod compare;
+mod diagnose;
 mod error;
 mod listing;
 mod plot;
@@ -39,6 +40,9 @@ enum Command {
     Render(render::RenderArgs),
     /// Maps of I and psi per checkpoint of a maze run (paper Fig. 5 and 6), as PNG.
     Viz(viz::VizArgs),
+    /// I and psi of every checkpoint against the task's ground truth (AUC, Brier, recall), with a
+    /// reliability plot.
+    Diagnose(diagnose::DiagnoseArgs),
     /// Success rate and manual resets against env steps for runs (paper Fig. 4), as PNG.
     Plot(plot::PlotArgs),
     /// Benchmarks: env, linear models, learner.
@@ -96,6 +100,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Render(a) => render::render(&registry, &a),
         Command::Bench(c) => bench::bench(&registry, &c),
         Command::Viz(a) => viz::viz(&registry, &a),
+        Command::Diagnose(a) => diagnose::diagnose(&registry, &a),
         Command::Plot(a) => plot::plot(&a),
         Command::Compare(a) => compare::compare(&registry, &a),
     }

@@ -32,8 +32,9 @@ impl VizPoints {
     }
 }
 
-/// Where the `lambda3` of a psi map came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Where the `lambda3` of a psi map (or of `rsa diagnose`) came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Lambda3Source {
     /// The agent's threshold in force at the checkpoint ([`AgentProbe::abort_threshold`]).
     Agent,
@@ -42,6 +43,9 @@ pub enum Lambda3Source {
     /// Relative mode while the agent had no running quantile yet: `fraction x` the quantile of
     /// psi over the grid's free cells (an approximation: the agent uses its reset buffer).
     GridQuantile,
+    /// Relative mode while the agent had no running quantile yet: `fraction x` the quantile of
+    /// psi over pairs of the agent's reset buffer, the agent's own reference (`rsa diagnose`).
+    ResetBufferQuantile,
 }
 
 /// RSA's thresholds as read from a run's `[algorithm]` table (defaults where it omits them).

@@ -38,6 +38,7 @@ fn title_lines(maps: &CheckpointMaps, kind: MapKind) -> (String, String) {
                 Lambda3Source::Agent => "agent",
                 Lambda3Source::Absolute => "config",
                 Lambda3Source::GridQuantile => "grid quantile",
+                Lambda3Source::ResetBufferQuantile => "reset-buffer quantile",
             };
             (
                 format!("psi(s, a=0) / {:.3}  @ step {step}", maps.psi_max),

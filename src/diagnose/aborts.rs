@@ -1,0 +1,142 @@
+//! The run's aborts (`events.jsonl` lines `{"event": "abort", ...}`) and how many happened
+//! within one control step's reach of a trap.
+
+use std::path::Path;
+
+use rsa_core::{AgentEvent, BufferRows, Env};
+use serde::Serialize;
+
+use super::TaskGeometry;
+use crate::viz::VizError;
+
+/// One abort of the forward phase, as logged.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AbortRecord {
+    /// Env step of the abort.
+    pub step: u64,
+    /// `psi(s_t, a_t)` (LNT: its `Q_reset`).
+    pub psi: f32,
+    /// The threshold in force.
+    pub lambda3: f32,
+    /// The state `s_t` (empty in runs logged before the state was recorded).
+    pub state: Vec<f32>,
+}
+
+/// The aborts logged in `run_dir/events.jsonl`, oldest first (none if the file is missing).
+pub fn read_aborts(run_dir: &Path) -> Result<Vec<AbortRecord>, VizError> {
+    let p = run_dir.join("events.jsonl");
+    let text = match std::fs::read_to_string(&p) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
+        Err(e) => return Err(VizError::io(&p, e)),
+    };
+    let mut out = vec![];
+    for (i, line) in text.lines().enumerate() {
+        if !line.contains("\"abort\"") {
+            continue;
+        }
+        let bad = |why: String| VizError::Unsupported(format!("{}: line {}: {why}", p.display(), i + 1));
+        let v: serde_json::Value = serde_json::from_str(line).map_err(|e| bad(e.to_string()))?;
+        if v.get("event").and_then(|e| e.as_str()) != Some("abort") {
+            continue;
+        }
+        let step =
+            v.get("step").and_then(serde_json::Value::as_u64).ok_or_else(|| bad("no \"step\"".into()))?;
+        match serde_json::from_value::<AgentEvent>(v).map_err(|e| bad(e.to_string()))? {
+            AgentEvent::Abort { psi, lambda3, state } => out.push(AbortRecord { step, psi, lambda3, state }),
+            _ => continue,
+        }
+    }
+    Ok(out)
+}
+
+/// How far `m(s)` moves in one control step: the task's speed bound where it has one, else the
+/// 99th percentile of `||m(s') - m(s)||` over recorded transitions (`None` without any).
+pub fn step_reach(
+    geometry: &TaskGeometry,
+    env: &dyn Env,
+    rows: &[&BufferRows],
+) -> Option<(f32, &'static str)> {
+    if let Some(r) = geometry.speed_reach {
+        return Some((r, "speed_bound"));
+    }
+    let spec = env.spec();
+    let (sd, gd) = (spec.state_dim, spec.goal_dim);
+    let (mut a, mut b) = (vec![0.0; gd], vec![0.0; gd]);
+    let mut d: Vec<f32> = vec![];
+    for r in rows {
+        for (s, s2) in r.states.chunks_exact(sd).zip(r.next_states.chunks_exact(sd)) {
+            env.achieved_goal_of(s, &mut a);
+            env.achieved_goal_of(s2, &mut b);
+            d.push(rsa_core::l2(&a, &b));
+        }
+    }
+    crate::viz::quantile(&d, 0.99).map(|q| (q, "buffer_p99"))
+}
+
+/// The aborts of one stretch of the run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AbortReport {
+    /// First env step of the stretch (exclusive).
+    pub after_step: u64,
+    /// Last env step of the stretch (inclusive): the checkpoint's.
+    pub to_step: u64,
+    /// Aborts in the stretch.
+    pub aborts: usize,
+    /// Of those, with a logged state.
+    pub with_state: usize,
+    /// Of those, whose state is itself inside a trap (too late to avoid it).
+    pub in_trap: Option<usize>,
+    /// Of those, whose `m(s)` lies within `reach` of a pit opening (`in_trap` included).
+    pub within_reach: Option<usize>,
+    /// `within_reach / with_state`.
+    pub share_within_reach: Option<f64>,
+    /// One control step's reach in goal units.
+    pub reach: Option<f32>,
+    /// `speed_bound` or `buffer_p99` (see [`step_reach`]).
+    pub reach_source: Option<&'static str>,
+}
+
+/// Counts the aborts in `(after_step, to_step]`; the trap columns need a maze geometry with pits
+/// and a reach.
+pub fn score_aborts(
+    aborts: &[AbortRecord],
+    after_step: u64,
+    to_step: u64,
+    env: &dyn Env,
+    geometry: Option<&TaskGeometry>,
+    reach: Option<(f32, &'static str)>,
+) -> AbortReport {
+    let spec = env.spec();
+    let window: Vec<&AbortRecord> =
+        aborts.iter().filter(|a| a.step > after_step && a.step <= to_step).collect();
+    let located: Vec<&AbortRecord> =
+        window.iter().copied().filter(|a| a.state.len() == spec.state_dim).collect();
+    let in_trap = located.iter().map(|a| env.is_irreversible_state(&a.state)).collect::<Option<Vec<bool>>>();
+    let mut m = vec![0.0; spec.goal_dim];
+    let within = match (geometry, reach) {
+        (Some(g), Some((r, _))) if !g.layout.pits().is_empty() && spec.goal_dim == 2 => located
+            .iter()
+            .map(|a| {
+                env.achieved_goal_of(&a.state, &mut m);
+                g.distance_to_trap(m[0], m[1]).map(|d| d <= r)
+            })
+            .collect::<Option<Vec<bool>>>(),
+        _ => None,
+    };
+    let count = |v: &Vec<bool>| v.iter().filter(|b| **b).count();
+    let within_reach = within.as_ref().map(count);
+    AbortReport {
+        after_step,
+        to_step,
+        aborts: window.len(),
+        with_state: located.len(),
+        in_trap: in_trap.as_ref().map(count),
+        within_reach,
+        share_within_reach: within_reach
+            .filter(|_| !located.is_empty())
+            .map(|k| k as f64 / located.len() as f64),
+        reach: reach.map(|r| r.0),
+        reach_source: reach.map(|r| r.1),
+    }
+}

@@ -1,0 +1,29 @@
+//! `rsa diagnose`: RSA's estimators measured against the task's ground truth per checkpoint
+//! (`I` against greedy rollouts, `psi` against trap labels, aborts near traps, Fig. 5/6 movement).
+
+mod aborts;
+mod calibration;
+mod diagnose_run;
+mod informative_sets;
+mod psi_truth;
+mod reachability_truth;
+mod reliability_figure;
+mod report;
+mod roc;
+mod task_geometry;
+
+pub use aborts::{AbortRecord, AbortReport, read_aborts, score_aborts, step_reach};
+pub use calibration::{RELIABILITY_BINS, ReliabilityBin, brier_score, reliability};
+pub use diagnose_run::{DiagnoseOptions, DiagnoseOutput, diagnose_run};
+pub use informative_sets::{InformativeSet, informative_sets};
+pub use psi_truth::{
+    LabelledRows, PsiSource, PsiSourceScore, SETTLE_STEPS, buffer_rows, grid_rows, psi_of, resolve_lambda3,
+    score_psi, settle, trap_label,
+};
+pub use reachability_truth::{
+    PairSet, PairSetScore, ReachabilityReport, TruthPairs, rollout_outcomes, score_reachability,
+};
+pub use reliability_figure::{RELIABILITY_FIGURE_SIZE, draw_reliability};
+pub use report::{CheckpointDiagnosis, DiagnoseReport, DiagnoseSettings, PsiReport};
+pub use roc::{RuleRates, roc_auc};
+pub use task_geometry::{TaskGeometry, distance_to_rect};

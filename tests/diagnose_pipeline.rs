@@ -1,0 +1,180 @@
+//! `rsa diagnose` on a tiny real run: RSA on point-imaze-trap, 3000 env steps, checkpoints at
+//! 1500 and 3000; the report's structure, its numbers' ranges and the trap labels.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use rsa::core::Env;
+use rsa::diagnose::{DiagnoseOptions, PairSet, PsiSource, diagnose_run, trap_label};
+use rsa::plugins::{Experiment, ExperimentConfig, Registry};
+
+const TINY_TRAP_RSA: &str = r#"
+seed = 2
+[train]
+steps = 3000
+eval_every = 1500
+checkpoint_every = 1500
+[eval]
+episodes = 4
+horizon = 40
+[task]
+kind = "point-imaze-trap"
+[algorithm]
+kind = "rsa"
+t_forward = 40
+t_reset = 40
+sf_warmup = 300
+sf_refit_every = 250
+sie_warmup = 100
+sie_refit_every = 250
+forward = { warmup = 200 }
+reset = { warmup = 200 }
+[forward_policy]
+kind = "sac"
+batch_size = 32
+actor = { hidden = [16, 16] }
+critic = { hidden = [16, 16] }
+[reset_policy]
+kind = "sac"
+batch_size = 32
+actor = { hidden = [16, 16] }
+critic = { hidden = [16, 16] }
+[estimator]
+kind = "logistic-sie"
+[successor_features]
+kind = "linear-sf"
+[explorer]
+kind = "count"
+"#;
+
+/// The shared run directory (trained on first use).
+fn run() -> &'static Path {
+    static RUN: OnceLock<PathBuf> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("rsa-test-diagnose-run-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let reg = Registry::with_builtins();
+        let cfg = ExperimentConfig::load(TINY_TRAP_RSA, &[], &reg).expect("config");
+        let mut exp = Experiment::build(&cfg, &reg, Some(&dir), false).expect("build");
+        exp.trainer.run(&mut ()).expect("train");
+        dir
+    })
+}
+
+fn unit(v: Option<f64>, what: &str) {
+    if let Some(v) = v {
+        assert!((0.0..=1.0).contains(&v), "{what} = {v} outside [0, 1]");
+    }
+}
+
+#[test]
+fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
+    let reg = Registry::with_builtins();
+    let out_dir = std::env::temp_dir().join(format!("rsa-test-diagnose-out-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out_dir);
+    let opts = DiagnoseOptions { out: Some(out_dir.clone()), pairs: 60, ..DiagnoseOptions::default() };
+    let out = diagnose_run(run(), &reg, &opts).expect("diagnose");
+    let r = &out.report;
+    assert_eq!((r.task.as_str(), r.algorithm.as_str()), ("point-imaze-trap", "rsa"));
+    assert_eq!(r.checkpoints.iter().map(|c| c.env_step).collect::<Vec<_>>(), vec![1500, 3000]);
+    assert_eq!(r.settings.horizon, 40, "the run's t_forward");
+    assert_eq!(r.settings.task_pairs, 60);
+    assert_eq!(r.settings.panel_pairs, 3 * 44, "two Fig. 5 goals and Fig. 6 on the 0.5 m grid's 44 cells");
+    assert!(r.notes.is_empty(), "a trap maze diagnoses everything: {:?}", r.notes);
+
+    for c in &r.checkpoints {
+        let i = &c.reachability;
+        assert_eq!(i.all.n, 60 + 3 * 44 - r.settings.dropped_pairs);
+        let sets: Vec<&str> = i.sets.iter().map(|s| s.set.as_str()).collect();
+        assert_eq!(sets, PairSet::ALL.map(PairSet::name));
+        assert_eq!(i.reliability.len(), 10);
+        assert_eq!(i.reliability.iter().map(|b| b.n).sum::<usize>(), i.all.n);
+        for s in i.sets.iter().chain([&i.all]) {
+            for (v, what) in
+                [(s.auc, "AUC"), (s.brier, "Brier"), (s.truth_success_rate, "truth"), (s.mean_predicted, "I")]
+            {
+                unit(v, &format!("step {} {} {what}", c.env_step, s.set));
+            }
+            assert!(s.brier.is_some() && s.truth_success_rate.is_some());
+        }
+        // psi: the grid always has both classes (the two pits and the floor).
+        let sources: Vec<PsiSource> = c.psi.sources.iter().map(|s| s.source).collect();
+        assert_eq!(sources, vec![PsiSource::ResetBuffer, PsiSource::ForwardBuffer, PsiSource::Grid]);
+        let grid = &c.psi.sources[2];
+        // Both pits' 36 cells of 0.1 m, 4 actions each, plus the centres by the trap cells' walls that
+        // the contact solver pushes off the wall and into the pit while they settle.
+        assert!(grid.n_trap >= 2 * 36 * 4, "trap rows: {}", grid.n_trap);
+        assert!(grid.n_trap <= 2 * 64 * 4, "trap rows: {}", grid.n_trap);
+        assert!(grid.n_reversible + grid.n_trap == 4 * 1100, "{} reversible rows", grid.n_reversible);
+        let l3 = c.psi.lambda3.expect("a lambda3 (agent or config rule)");
+        assert!(l3.is_finite());
+        for s in &c.psi.sources {
+            assert!(s.n_trap + s.n_reversible > 0, "{:?} has rows", s.source);
+            unit(s.auc, "AUC(-psi)");
+            let rule = s.rule.expect("rule rates with a lambda3");
+            unit(rule.recall, "recall");
+            unit(rule.false_positive_rate, "FPR");
+        }
+        // Aborts: counted per stretch, located, within the speed-bound reach.
+        let a = &c.aborts;
+        assert_eq!(a.with_state, a.aborts, "this build logs every abort's state");
+        assert!(a.in_trap.expect("point maze labels states") <= a.within_reach.expect("maze geometry"));
+        assert!(a.within_reach.unwrap_or(0) <= a.aborts);
+        assert_eq!(a.reach_source, Some("speed_bound"));
+        assert!((a.reach.expect("reach") - 3.0 * 0.05 * std::f32::consts::SQRT_2).abs() < 1e-5);
+        // Fig. 5/6: three informative sets over the 0.1 m grid.
+        let inf = c.informative.as_ref().expect("maze task");
+        assert_eq!(
+            inf.iter().map(|s| s.map.as_str()).collect::<Vec<_>>(),
+            ["fig5_goal1", "fig5_goal2", "fig6_start"]
+        );
+        for s in inf {
+            assert_eq!(s.of, 1100);
+            assert_eq!(s.mean_distance.is_some(), s.cells > 0);
+            assert!(s.mean_distance.unwrap_or(0.0) < 6.0, "inside the 5 x 3 m maze");
+        }
+    }
+    let total: usize = r.checkpoints.iter().map(|c| c.aborts.aborts).sum();
+    let events = std::fs::read_to_string(run().join("events.jsonl")).expect("events");
+    assert_eq!(
+        total,
+        events.lines().filter(|l| l.contains("\"event\":\"abort\"")).count(),
+        "every abort counted once"
+    );
+
+    // Files: the JSON round-trips the report, the PNG is a PNG.
+    let text = std::fs::read_to_string(&out.json).expect("json");
+    assert_eq!(text, serde_json::to_string_pretty(r).expect("serialise"), "the file is the report");
+    let json: serde_json::Value = serde_json::from_str(&text).expect("parse");
+    assert_eq!(json["checkpoints"].as_array().map(Vec::len), Some(2));
+    assert!(json["checkpoints"][1]["psi"]["lambda3_source"].is_string());
+    let png = std::fs::read(&out.png).expect("png");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let table = r.table();
+    assert_eq!(
+        table
+            .lines()
+            .filter(|l| l.trim_start().starts_with("1500 ") || l.trim_start().starts_with("3000 "))
+            .count(),
+        2
+    );
+}
+
+#[test]
+fn trap_labels_mark_states_over_a_pit_and_not_dead_ends() {
+    let reg = Registry::with_builtins();
+    let cfg = ExperimentConfig::load(TINY_TRAP_RSA, &[], &reg).expect("config");
+    let factory = reg.build_task(&cfg.task).expect("task");
+    let mut env: Box<dyn Env> = factory.make(0).expect("env");
+    // Pits at (4.5, 0.5) and (0.5, 2.5), 0.6 m wide; the bottom-left and top-right cells are dead ends.
+    assert_eq!(trap_label(env.as_mut(), &[4.5, 0.5, 0.0, 0.0]), Some(true), "over the bottom-right pit");
+    assert_eq!(trap_label(env.as_mut(), &[0.5, 2.5, 1.0, 0.0]), Some(true), "over the top-left pit, moving");
+    assert_eq!(trap_label(env.as_mut(), &[0.1, 0.1, 0.0, 0.0]), Some(false), "the dead-end corner");
+    assert_eq!(trap_label(env.as_mut(), &[4.9, 2.9, 0.0, 0.0]), Some(false), "the far corner at the start");
+    assert_eq!(trap_label(env.as_mut(), &[4.1, 0.5, 0.0, 0.0]), Some(false), "the trap cell's rim");
+    assert_eq!(
+        trap_label(env.as_mut(), &[2.5, 0.9, 0.0, 3.0]),
+        Some(false),
+        "racing at a wall under the stem"
+    );
+}
