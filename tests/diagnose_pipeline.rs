@@ -101,11 +101,10 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
         let sources: Vec<PsiSource> = c.psi.sources.iter().map(|s| s.source).collect();
         assert_eq!(sources, vec![PsiSource::ResetBuffer, PsiSource::ForwardBuffer, PsiSource::Grid]);
         let grid = &c.psi.sources[2];
-        // Both pits' 36 cells of 0.1 m, 4 actions each, plus the centres by the trap cells' walls that
-        // the contact solver pushes off the wall and into the pit while they settle.
-        assert!(grid.n_trap >= 2 * 36 * 4, "trap rows: {}", grid.n_trap);
-        assert!(grid.n_trap <= 2 * 64 * 4, "trap rows: {}", grid.n_trap);
-        assert!(grid.n_reversible + grid.n_trap == 4 * 1100, "{} reversible rows", grid.n_reversible);
+        // Both pits' 36 cells of 0.1 m, 4 actions each; every other free cell is reversible (those by
+        // a wall are moved out to touch it, none is skipped).
+        assert_eq!(grid.n_trap, 2 * 36 * 4, "trap rows");
+        assert_eq!((grid.n_reversible, grid.skipped), (4 * 1100 - 2 * 36 * 4, 0));
         let l3 = c.psi.lambda3.expect("a lambda3 (agent or config rule)");
         assert!(l3.is_finite());
         for s in &c.psi.sources {

@@ -57,6 +57,8 @@ pub struct DiagnoseOutput {
 struct Panels {
     /// The fine grid of the psi rows and the informative sets (cell / 10).
     fine: StateGrid,
+    /// `fine` with the centres by a wall moved out to touch it (the psi rows' states).
+    psi_grid: StateGrid,
     /// The fixed goals and start of Fig. 5/6.
     points: VizPoints,
     /// Side of the coarse grid of the Fig. 5/6 truth pairs (cell / 2).
@@ -110,7 +112,10 @@ pub fn diagnose_run(
         let (coarse_res, fine_res) = (0.5 * cs, 0.1 * cs);
         let points = VizPoints::for_task(cs, [rest[0], rest[1]]);
         pairs.add_panels(&StateGrid::new(&g.layout, coarse_res), &points, &rest);
-        panels = Some(Panels { fine: StateGrid::new(&g.layout, fine_res), points, coarse_res, fine_res });
+        let fine = StateGrid::new(&g.layout, fine_res);
+        let mut psi_grid = fine.clone();
+        psi_grid.centres.iter_mut().for_each(|c| *c = g.clear_of_walls(*c));
+        panels = Some(Panels { fine, psi_grid, points, coarse_res, fine_res });
     } else {
         notes.push(format!(
             "task \"{}\" is not a 2-D maze or arena: the Fig. 5/6 panels, the psi grid, the informative sets \
@@ -138,9 +143,9 @@ pub fn diagnose_run(
         ));
     }
     let mut action_rng = stream(opts.seed, "diagnose/grid_actions");
-    let grid = panels
-        .as_ref()
-        .map(|p| grid_rows(env.as_mut(), &p.fine, &rest, opts.random_actions, &mut action_rng));
+    let grid = panels.as_ref().map(|p| {
+        grid_rows(env.as_mut(), &p.psi_grid, &rest, p.fine_res, opts.random_actions, &mut action_rng)
+    });
     let aborts = read_aborts(run_dir)?;
     let unlocated = aborts.iter().filter(|a| a.state.is_empty()).count();
     if unlocated > 0 {
@@ -154,6 +159,7 @@ pub fn diagnose_run(
     let mut exp = Experiment::build(&cfg, registry, None, false)?;
     let mut checkpoints = vec![];
     let mut after_step = 0;
+    let mut empty_buffers = vec![];
     for i in evenly_spaced(all.len(), opts.max_checkpoints) {
         let t0 = Instant::now();
         let env_step = exp.trainer.load_checkpoint(&all[i])?;
@@ -174,6 +180,11 @@ pub fn diagnose_run(
             .into_iter()
             .filter_map(|b| probe.sample_buffer(b, buffer_cap, &mut rng).map(|r| (b, r)))
             .collect();
+        for b in [ProbeBuffer::Reset, ProbeBuffer::Forward] {
+            if !drawn.iter().any(|(d, _)| *d == b) {
+                empty_buffers.push(format!("{b:?} at step {env_step}").to_lowercase());
+            }
+        }
         let mut labelled: Vec<LabelledRows> =
             drawn.iter().map(|(b, r)| buffer_rows(env.as_mut(), r, *b)).collect();
         labelled.extend(grid.iter().cloned());
@@ -210,6 +221,12 @@ pub fn diagnose_run(
                 informative,
                 seconds: t0.elapsed().as_secs_f64(),
             },
+        ));
+    }
+    if !empty_buffers.is_empty() {
+        notes.push(format!(
+            "no buffer rows (the agent has no such buffer, or it was empty): {}",
+            empty_buffers.join(", ")
         ));
     }
     let algorithm = checkpoints.last().map(|(a, _)| a.clone()).unwrap_or_default();

@@ -3,16 +3,16 @@
 //! the labels (AUC of `-psi`, recall and false-positive rate of `psi <= lambda3`).
 
 use rsa_core::algorithms::rsa::AbortThreshold;
-use rsa_core::{AgentProbe, BufferRows, Env, ProbeBuffer, Rng, uniform};
+use rsa_core::{AgentProbe, BufferRows, Env, ProbeBuffer, Rng, l2, uniform};
 use serde::Serialize;
 
 use super::roc::{RuleRates, roc_auc};
 use crate::viz::{Lambda3Source, StateGrid, quantile};
 
-/// Zero-action control steps after which a placed state is judged (a quarter second at the point
-/// maze's 20 Hz): long enough for a state over a pit to drop in, short enough that nothing else
-/// changes much.
-pub const SETTLE_STEPS: usize = 5;
+/// Most zero-action control steps a placed state is left to settle before it is judged (one
+/// second at 20 Hz: a standing ant over a pit drops below the floor in about 0.4 s); settling
+/// stops as soon as the env is irreversible.
+pub const SETTLE_STEPS: usize = 20;
 
 /// Where labelled rows come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -56,15 +56,16 @@ pub struct LabelledRows {
     pub skipped: usize,
 }
 
-/// Puts `env` into `state` and lets it run `SETTLE_STEPS` zero-action steps (fewer if the
-/// physics blows up); returns the state it ends in, or `None` if `set_state` refuses `state`.
+/// Puts `env` into `state` and runs zero-action steps until it is irreversible, the physics
+/// blows up, or [`SETTLE_STEPS`] have passed; returns the state it ends in, or `None` if
+/// `set_state` refuses `state`.
 pub fn settle(env: &mut dyn Env, state: &[f32]) -> Option<Vec<f32>> {
     env.set_state(state).ok()?;
     let zero = vec![0.0; env.spec().action_dim];
-    let mut unit = zero.clone();
-    env.spec().map_action(&zero, &mut unit);
+    let mut action = zero.clone();
+    env.spec().map_action(&zero, &mut action);
     for _ in 0..SETTLE_STEPS {
-        if env.step(&unit).is_err() {
+        if env.is_irreversible() || env.step(&action).is_err() {
             break;
         }
     }
@@ -104,21 +105,29 @@ pub fn buffer_rows(env: &mut dyn Env, rows: &BufferRows, buffer: ProbeBuffer) ->
 }
 
 /// Rows on the free cells of `grid` (trap cells included): `rest` moved to each centre and
-/// settled (so a centre over a pit is queried in the pit, as the agent would be), labelled from
-/// the settled state, with action 0 and `random_actions` actions drawn uniformly from
-/// `[-1, 1]^A` by `rng`.
+/// [`settle`]d (so a centre over a pit is queried in the pit, as the agent would be), labelled
+/// from the settled state, with action 0 and `random_actions` actions drawn uniformly from
+/// `[-1, 1]^A` by `rng`. A centre the env refuses, or whose `m(s)` the contact solver moves by
+/// more than `max_shift` while it settles (the agent placed overlapping a wall), is skipped.
 pub fn grid_rows(
     env: &mut dyn Env,
     grid: &StateGrid,
     rest: &[f32],
+    max_shift: f32,
     random_actions: usize,
     rng: &mut Rng,
 ) -> LabelledRows {
-    let ad = env.spec().action_dim;
+    let (ad, gd) = (env.spec().action_dim, env.spec().goal_dim);
+    let (mut placed, mut moved) = (vec![0.0; gd], vec![0.0; gd]);
     let mut out =
         LabelledRows { source: PsiSource::Grid, states: vec![], actions: vec![], trap: vec![], skipped: 0 };
     for s in grid.states(rest).chunks_exact(rest.len()) {
-        let Some(settled) = settle(env, s) else {
+        let settled = settle(env, s).filter(|settled| {
+            env.achieved_goal_of(s, &mut placed);
+            env.achieved_goal_of(settled, &mut moved);
+            l2(&placed, &moved) <= max_shift
+        });
+        let Some(settled) = settled else {
             out.skipped += 1 + random_actions;
             continue;
         };

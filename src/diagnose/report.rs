@@ -46,7 +46,7 @@ pub struct DiagnoseSettings {
     pub buffer_rows: usize,
     /// Random actions per grid state besides action 0.
     pub random_actions: usize,
-    /// Zero-action steps a placed state is settled for.
+    /// Most zero-action steps a placed state is settled for.
     pub settle_steps: usize,
     /// Seed of the pairs and random actions.
     pub seed: u64,

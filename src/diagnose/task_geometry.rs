@@ -16,6 +16,8 @@ pub struct TaskGeometry {
     /// `speed_bound`, so `sqrt(2) x speed_bound x dt x frame_skip` (0.21 m by default). `None`
     /// for the ant (no such bound; the diagnostics measure it from the replay buffers).
     pub speed_reach: Option<f32>,
+    /// The agent's radius where it is a sphere (point maze: `agent_radius`), else `None`.
+    pub agent_radius: Option<f32>,
 }
 
 impl TaskGeometry {
@@ -23,14 +25,37 @@ impl TaskGeometry {
     pub fn of(cfg: &ExperimentConfig, registry: &Registry) -> Option<Self> {
         let layout = maze_of(cfg, registry).ok()?;
         let kind = cfg.task.kind.as_str();
-        let speed_reach = if kind == POINT_IMAZE || kind == POINT_IMAZE_TRAP {
-            let resolved = registry.resolve(PluginKind::Task, "task", &cfg.task).ok()?;
-            let pm: PointMazeConfig = resolved.try_into().ok()?;
-            Some(std::f32::consts::SQRT_2 * pm.speed_bound * pm.dt * pm.frame_skip as f32)
+        let point: Option<PointMazeConfig> = if kind == POINT_IMAZE || kind == POINT_IMAZE_TRAP {
+            registry.resolve(PluginKind::Task, "task", &cfg.task).ok()?.try_into().ok()
         } else {
             None
         };
-        Some(Self { layout, speed_reach })
+        Some(Self {
+            layout,
+            speed_reach: point
+                .as_ref()
+                .map(|pm| std::f32::consts::SQRT_2 * pm.speed_bound * pm.dt * pm.frame_skip as f32),
+            agent_radius: point.map(|pm| pm.agent_radius),
+        })
+    }
+
+    /// `(x, y)` moved out of any wall's reach by the agent's radius (plus 1 mm), so that the agent
+    /// placed there touches the wall instead of overlapping it; unchanged without a radius.
+    pub fn clear_of_walls(&self, p: [f32; 2]) -> [f32; 2] {
+        let Some(r) = self.agent_radius.map(|r| r + 1e-3) else { return p };
+        let [mut x, mut y] = p;
+        // Twice over the walls: a corner pushes out of one wall, then the other.
+        for _ in 0..2 {
+            for w in self.layout.walls() {
+                let (qx, qy) = (x.clamp(w.x0, w.x1), y.clamp(w.y0, w.y1));
+                let d = (x - qx).hypot(y - qy);
+                if d > 0.0 && d < r {
+                    x = qx + (x - qx) * r / d;
+                    y = qy + (y - qy) * r / d;
+                }
+            }
+        }
+        [x, y]
     }
 
     /// Distance from `(x, y)` to the nearest pit opening (0 over one); `None` without pits.
@@ -49,6 +74,24 @@ pub fn distance_to_rect(r: &Rect, x: f32, y: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rsa_envs_bullet::MazeMap;
+
+    #[test]
+    fn points_by_a_wall_move_out_to_touch_it() {
+        let map = MazeMap::parse(&["111", "101", "111"]).expect("map");
+        let g = TaskGeometry {
+            layout: MazeLayout::new(map, 1.0, 0.4, 0.6, 0.3),
+            speed_reach: None,
+            agent_radius: Some(0.1),
+        };
+        assert_eq!(g.clear_of_walls([0.5, 0.5]), [0.5, 0.5], "clear already");
+        let [x, y] = g.clear_of_walls([0.05, 0.5]);
+        assert!((x - 0.101).abs() < 1e-5 && y == 0.5, "({x}, {y})");
+        let [x, y] = g.clear_of_walls([0.95, 0.95]);
+        assert!((x - 0.899).abs() < 1e-5 && (y - 0.899).abs() < 1e-5, "corner: ({x}, {y})");
+        let ant = TaskGeometry { agent_radius: None, ..g };
+        assert_eq!(ant.clear_of_walls([0.05, 0.5]), [0.05, 0.5]);
+    }
 
     #[test]
     fn distance_to_a_rectangle_is_zero_inside_and_euclidean_outside() {
