@@ -192,7 +192,9 @@ impl DiagnoseReport {
             if let Some(src) = c.psi.lambda3_source {
                 let _ = writeln!(t, "  lambda3 from {}", serde_json::to_string(&src).unwrap_or_default());
             }
-            if let (Some(r), Some(src)) = (c.aborts.reach, c.aborts.reach_source) {
+            if let (Some(r), Some(src), Some(_)) =
+                (c.aborts.reach, c.aborts.reach_source, c.aborts.within_reach)
+            {
                 let _ = writeln!(
                     t,
                     "  aborts near/n: since the previous row, m(s) within {r:.3} ({src}) of a pit opening / all"
