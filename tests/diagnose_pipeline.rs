@@ -7,6 +7,7 @@ use std::sync::OnceLock;
 use rsa::core::Env;
 use rsa::diagnose::{DiagnoseOptions, PairSet, PsiSource, diagnose_run, trap_label};
 use rsa::plugins::{Experiment, ExperimentConfig, Registry};
+use rsa::viz::VizError;
 
 const TINY_TRAP_RSA: &str = r#"
 seed = 2
@@ -176,4 +177,15 @@ fn trap_labels_mark_states_over_a_pit_and_not_dead_ends() {
         Some(false),
         "racing at a wall under the stem"
     );
+}
+
+#[test]
+fn diagnose_refuses_a_run_without_checkpoints() {
+    let reg = Registry::with_builtins();
+    let dir = std::env::temp_dir().join(format!("rsa-test-diagnose-nockpt-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("checkpoints")).expect("dir");
+    std::fs::copy(run().join("config.toml"), dir.join("config.toml")).expect("copy");
+    let err = diagnose_run(&dir, &reg, &DiagnoseOptions::default()).expect_err("no checkpoints");
+    assert!(matches!(err, VizError::Unsupported(ref m) if m.contains("checkpoint_every")), "{err}");
 }

@@ -16,7 +16,7 @@ use super::{
 use crate::viz::{StateGrid, Thresholds, VizError, VizPoints, evenly_spaced, load_run_config, probe_maps};
 
 /// Most buffer rows labelled per buffer when the task cannot label a state by itself (each label
-/// then costs a `set_state` and [`SETTLE_STEPS`] physics steps).
+/// then costs a `set_state` and up to [`SETTLE_STEPS`] control steps).
 const FALLBACK_BUFFER_ROWS: usize = 500;
 
 /// Options of [`diagnose_run`].
@@ -137,8 +137,9 @@ pub fn diagnose_run(
         if self_labelled { opts.buffer_rows } else { opts.buffer_rows.min(FALLBACK_BUFFER_ROWS) };
     if !self_labelled {
         notes.push(format!(
-            "task \"{}\" cannot label a state by itself (Env::is_irreversible_state): each state is set, run \
-             {SETTLE_STEPS} zero-action steps and judged by Env::is_irreversible; at most {buffer_cap} rows per buffer",
+            "task \"{}\" cannot label a state by itself (Env::is_irreversible_state): each state is set, settled \
+             (zero-action steps until irreversible, at most {SETTLE_STEPS}) and judged by Env::is_irreversible; \
+             at most {buffer_cap} rows per buffer",
             cfg.task.kind
         ));
     }
@@ -157,6 +158,12 @@ pub fn diagnose_run(
     }
 
     let mut exp = Experiment::build(&cfg, registry, None, false)?;
+    let algorithm = exp.trainer.agent_mut().name().to_string();
+    if exp.trainer.agent_mut().probe().is_none() {
+        return Err(VizError::Unsupported(format!(
+            "agent \"{algorithm}\" exposes no I / psi models to diagnose (Agent::probe)"
+        )));
+    }
     let mut checkpoints = vec![];
     let mut after_step = 0;
     let mut empty_buffers = vec![];
@@ -164,12 +171,9 @@ pub fn diagnose_run(
         let t0 = Instant::now();
         let env_step = exp.trainer.load_checkpoint(&all[i])?;
         let agent = exp.trainer.agent_mut();
-        let algorithm = agent.name().to_string();
         let truth = rollout_outcomes(agent, env.as_mut(), &pairs, horizon)?;
         let probe = agent.probe().ok_or_else(|| {
-            VizError::Unsupported(format!(
-                "agent \"{algorithm}\" exposes no I / psi models to diagnose (Agent::probe)"
-            ))
+            VizError::Unsupported(format!("agent \"{algorithm}\" lost its probe at step {env_step}"))
         })?;
         let mut pred = vec![0.0; pairs.len()];
         probe.reachability(&pairs.states, &pairs.goals, &mut pred);
@@ -211,17 +215,14 @@ pub fn diagnose_run(
         let reach = geometry.as_ref().and_then(|g| step_reach(g, env.as_ref(), &rows));
         let aborts = score_aborts(&aborts, after_step, env_step, env.as_ref(), geometry.as_ref(), reach);
         after_step = env_step;
-        checkpoints.push((
-            algorithm,
-            CheckpointDiagnosis {
-                env_step,
-                reachability,
-                psi,
-                aborts,
-                informative,
-                seconds: t0.elapsed().as_secs_f64(),
-            },
-        ));
+        checkpoints.push(CheckpointDiagnosis {
+            env_step,
+            reachability,
+            psi,
+            aborts,
+            informative,
+            seconds: t0.elapsed().as_secs_f64(),
+        });
     }
     if !empty_buffers.is_empty() {
         notes.push(format!(
@@ -229,8 +230,6 @@ pub fn diagnose_run(
             empty_buffers.join(", ")
         ));
     }
-    let algorithm = checkpoints.last().map(|(a, _)| a.clone()).unwrap_or_default();
-    let checkpoints: Vec<CheckpointDiagnosis> = checkpoints.into_iter().map(|(_, c)| c).collect();
 
     let out = opts.out.clone().unwrap_or_else(|| run_dir.join("diagnose"));
     std::fs::create_dir_all(&out).map_err(|e| VizError::io(&out, e))?;
