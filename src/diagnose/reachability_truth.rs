@@ -2,7 +2,8 @@
 //! and the Fig. 5/6 panels, each rolled out greedily with the forward policy on its own env
 //! instance; then `I` scored against the outcomes (ROC AUC, Brier score, reliability).
 
-use rsa_core::{Agent, Env, Error, Observation, stream};
+use rsa_core::trainer::greedy_episode;
+use rsa_core::{Agent, Env, Error, stream};
 use serde::Serialize;
 
 use super::calibration::{RELIABILITY_BINS, ReliabilityBin, brier_score, reliability};
@@ -140,45 +141,19 @@ impl TruthPairs {
     }
 }
 
-/// Rolls every pair out once with `agent.act_greedy` for up to `horizon` steps (as the
-/// evaluator does: success is checked before each step and at the end; a physics blow-up ends
-/// the rollout as a failure). Greedy policy and deterministic physics: one rollout is the
-/// outcome. Returns one outcome per pair.
+/// Rolls every pair out once with the evaluator's [`greedy_episode`] for up to `horizon` steps
+/// (success is checked before each step and at the end; a physics blow-up ends the rollout).
+/// Greedy policy and deterministic physics: one rollout is the outcome. Returns one outcome per
+/// pair.
 pub fn rollout_outcomes(
     agent: &mut dyn Agent,
     env: &mut dyn Env,
     pairs: &TruthPairs,
     horizon: usize,
 ) -> Result<Vec<bool>, Error> {
-    let spec = env.spec().clone();
-    let mut obs = Observation::zeros(&spec);
-    let (mut unit, mut action) = (vec![0.0; spec.action_dim], vec![0.0; spec.action_dim]);
-    let mut out = Vec::with_capacity(pairs.len());
-    for i in 0..pairs.len() {
-        let goal = pairs.goal(i);
-        env.set_state(pairs.state(i))?;
-        let mut reached = false;
-        let mut alive = true;
-        for _ in 0..horizon {
-            env.observe_into(&mut obs.state, &mut obs.achieved_goal);
-            if spec.success.is_success(&obs.achieved_goal, goal) {
-                reached = true;
-                break;
-            }
-            agent.act_greedy(&obs.state, goal, &mut unit)?;
-            spec.map_action(&unit, &mut action);
-            if env.step(&action).is_err() {
-                alive = false;
-                break;
-            }
-        }
-        if !reached && alive {
-            env.observe_into(&mut obs.state, &mut obs.achieved_goal);
-            reached = spec.success.is_success(&obs.achieved_goal, goal);
-        }
-        out.push(reached);
-    }
-    Ok(out)
+    (0..pairs.len())
+        .map(|i| greedy_episode(env, agent, pairs.state(i), pairs.goal(i), horizon).map(|end| end.reached))
+        .collect()
 }
 
 /// How `I` scores on one set of pairs.

@@ -17,7 +17,7 @@ mod run_dir;
 mod supervisor;
 mod training_loop;
 
-pub use evaluator::{EvalResult, Evaluator, EvaluatorConfig};
+pub use evaluator::{EpisodeEnd, EvalResult, Evaluator, EvaluatorConfig, greedy_episode};
 pub use progress::{Progress, ProgressInfo, Summary};
 pub use run_dir::{MetricsRow, RunDir, TrainerEvent};
 pub use supervisor::{Supervisor, SupervisorConfig};
