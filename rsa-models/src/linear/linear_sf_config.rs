@@ -28,12 +28,15 @@ pub enum LstdMemory {
     },
 }
 
-/// Parameters of [`LinearSf`]. The default is `psi(s, a)` as in Eq. 4, over the whole `[s, a]`:
-/// normalised RBFs of the position `(x, y)` (coordinates 0 and 1, `m(s)` of the maze and arena
-/// tasks) on a 20 x 12 grid over the task's bounds (0.25 m spacing on the 5 x 3 m point maze, fine
-/// enough to resolve its 0.6 m pits), plus a 10 x 6 grid of the position times every other
-/// coordinate (velocity and action), so that per region `psi` is an affine function of where the
-/// agent is heading and what it does: 240 + 60 x 4 = 480 features on the point maze.
+/// Parameters of [`LinearSf`]. The default is `psi(s, a)` as in Eq. 4 over the whole `[s, a]`,
+/// with features of the position and the velocity: normalised RBFs of the position `(x, y)`
+/// (coordinates 0 and 1, `m(s)` of the maze and arena tasks) on a 20 x 12 grid over the task's
+/// bounds (0.25 m spacing on the 5 x 3 m point maze, fine enough to resolve its 0.6 m pits), plus
+/// a 10 x 6 grid of the position times the other state coordinates (the velocity), so that per
+/// region `psi` is a linear function of where the agent is heading: 240 + 60 x 2 = 360 features on
+/// the point maze. The action has no features of its own by default: measured, a per-region
+/// action term lowered psi's trap AUC (docs/results.md), since in a trap the action does nothing
+/// while on the floor it matters; add a block for it in config to try.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LinearSfConfig {
@@ -135,8 +138,31 @@ impl LinearSfConfig {
 
     /// Validates and builds the model; `seed` drives any random features.
     pub fn init(&self, state_dim: usize, action_dim: usize, seed: u64) -> Result<LinearSf, ModelError> {
-        self.validate(state_dim, action_dim)?;
-        LinearSf::new(self.clone(), state_dim, action_dim, seed)
+        let cfg = self.with_state_factors(state_dim);
+        cfg.validate(state_dim, action_dim)?;
+        LinearSf::new(cfg, state_dim, action_dim, seed)
+    }
+
+    /// With `input_indices = None` (the whole `[s, a]`), a block factor whose `indices` are left
+    /// out sees the state coordinates its block does not (the velocity beside a position grid);
+    /// a block left with none (a state that is only a position) is dropped, so the same default
+    /// serves tasks with and without velocity.
+    fn with_state_factors(&self, state_dim: usize) -> Self {
+        let mut cfg = self.clone();
+        if cfg.input_indices.is_none()
+            && let FeatureMapConfig::Blocks(b) = &mut cfg.features
+        {
+            b.blocks.retain_mut(|block| match &mut block.times {
+                Some(t) if t.indices.is_none() => {
+                    let rest: Vec<usize> = (0..state_dim).filter(|j| !block.indices.contains(j)).collect();
+                    let keep = !rest.is_empty();
+                    t.indices = Some(rest);
+                    keep
+                }
+                _ => true,
+            });
+        }
+        cfg
     }
 }
 

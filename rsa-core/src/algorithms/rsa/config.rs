@@ -70,6 +70,9 @@ pub struct RsaConfig {
     pub sie_refit_every: u64,
     /// Labelled pairs before the SIE is first trained (default: 500).
     pub sie_warmup: usize,
+    /// Hindsight pairs `(s_t, m(s_{t'}), 1)`, `t' >= t`, added to `B_f` per state of a forward
+    /// rollout (default: 1; 0 = the paper's labels only). See `end_forward`.
+    pub sie_hindsight: usize,
     /// Scale of the explorer bonus in the reset reward (default: 1.0).
     pub bonus_scale: f32,
     /// Ablation switch: with `false`, goals and initial states are drawn uniformly (RSA w/o SIE).
@@ -109,6 +112,7 @@ impl Default for RsaConfig {
             sie_train_every: 1,
             sie_refit_every: 500,
             sie_warmup: 500,
+            sie_hindsight: 1,
             bonus_scale: 1.0,
             use_sie: true,
             use_sf: true,

@@ -2,6 +2,8 @@
 //! `psi` falls to `lambda3` aborts the phase with a penalty; the rollout's states are labelled
 //! for `I` at its end (Eq. 3).
 
+use rand::RngExt;
+
 use super::{AbortThreshold, Outcome, Rsa};
 use crate::{Error, Observation, Phase, Stats, StepRecord, Transition};
 
@@ -58,6 +60,7 @@ impl Rsa {
     pub(super) fn forward_step(&mut self, step: &StepRecord<'_>) -> Result<Stats, Error> {
         let (stats, reached) = self.pi_f.learn_goal_step(step, &self.cur.g_k)?;
         self.cur.rollout.extend_from_slice(&step.obs.state);
+        self.cur.rollout_ag.extend_from_slice(&step.next_obs.achieved_goal);
         self.cur.t += 1;
         let ended = if reached {
             Some((Outcome::Reached, "success"))
@@ -77,13 +80,32 @@ impl Rsa {
     /// End of a forward rollout: Eq. 3 labels `e = 1` for every `(s_t, g_k)` of a rollout that
     /// reached `g_k`, else 0; the final achieved goal, if given (not for a rollout ended by a
     /// manual reset), joins the candidate set `G`.
+    ///
+    /// Hindsight pairs (our addition, `sie_hindsight` per state): the rollout did reach every
+    /// `m(s_{t'})` it passed, so `(s_t, m(s_{t'}), 1)` for `t' >= t` drawn uniformly is a positive
+    /// example of reachability within the horizon. Without them `I` only ever sees the goals it
+    /// was given, mostly failures early on, and calls a goal beside the agent unreachable.
     pub(super) fn end_forward(&mut self, outcome: Outcome, final_achieved: Option<&[f32]>) {
-        let sd = self.task.spec.state_dim;
+        let (sd, gd) = (self.task.spec.state_dim, self.task.spec.goal_dim);
         let e = if outcome == Outcome::Reached { 1.0 } else { 0.0 };
         for s in self.cur.rollout.chunks_exact(sd) {
             self.b_f.push(s, &self.cur.g_k, e);
         }
+        let len = self.cur.rollout.len() / sd;
+        if final_achieved.is_some() && self.cur.rollout_ag.len() == len * gd {
+            for t in 0..len {
+                for _ in 0..self.cfg.sie_hindsight {
+                    let t2 = self.rng.random_range(t..len);
+                    let (s, g) = (
+                        &self.cur.rollout[t * sd..(t + 1) * sd],
+                        &self.cur.rollout_ag[t2 * gd..(t2 + 1) * gd],
+                    );
+                    self.b_f.push(s, g, 1.0);
+                }
+            }
+        }
         self.cur.rollout.clear();
+        self.cur.rollout_ag.clear();
         if let Some(g) = final_achieved {
             self.candidates.offer(g, &mut self.rng);
         }

@@ -69,6 +69,10 @@ struct Cursor {
     env_steps: u64,
     /// States of the running forward rollout (labelled for `I` at its end).
     rollout: Vec<f32>,
+    /// Achieved goals `m(s_{t+1})` after each step of the running forward rollout (hindsight
+    /// pairs for `I`).
+    #[serde(default)]
+    rollout_ag: Vec<f32>,
     last: Option<Outcome>,
     /// Running quantile of psi on `B_r` (for the relative `lambda3`).
     psi_ref: Option<f32>,
@@ -135,6 +139,7 @@ impl Rsa {
             t: 0,
             env_steps: 0,
             rollout: vec![],
+            rollout_ag: vec![],
             last: None,
             psi_ref: None,
             reset_len: cfg.t_reset,
@@ -225,6 +230,7 @@ impl Agent for Rsa {
             let reason = if self.cur.t >= self.cfg.t_reset { "t_reset" } else { "informative_state" };
             self.switch(Phase::Forward, reason);
             self.cur.rollout.clear();
+            self.cur.rollout_ag.clear();
             // The previous rollout's endpoint led to no manual reset before this rollout began.
             self.candidates.confirm_last();
         }

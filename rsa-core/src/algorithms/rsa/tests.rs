@@ -327,3 +327,38 @@ fn without_sie_the_next_goal_after_a_failure_is_still_the_final_achieved_goal() 
     }
     assert!(seen > 5, "too few failures observed: {seen}");
 }
+
+#[test]
+fn every_forward_state_also_gets_a_hindsight_pair_reached_later_in_its_rollout() {
+    for hindsight in [0usize, 1, 3] {
+        let cfg = RsaConfig { sie_hindsight: hindsight, ..RsaConfig::default() };
+        let (mut agent, _env) = rsa(cfg, 0.3, 2.0);
+        // A failed 4-step rollout: states s_t = (t, 0), achieved goals m(s_{t+1}) = (t + 1, 0).
+        agent.cur.g_k = vec![9.0, 9.0];
+        agent.cur.rollout = (0..4).flat_map(|t| [t as f32, 0.0]).collect();
+        agent.cur.rollout_ag = (0..4).flat_map(|t| [t as f32 + 1.0, 0.0]).collect();
+        agent.end_forward(Outcome::Failed { final_achieved: vec![4.0, 0.0] }, Some(&[4.0, 0.0]));
+        let n = agent.b_f.len();
+        assert_eq!(n, 4 * (1 + hindsight));
+        let b = agent.b_f.window(n);
+        let (mut given, mut later) = (0, 0);
+        for i in 0..n {
+            let (s, g, e) = (&b.states[2 * i..2 * i + 2], &b.goals[2 * i..2 * i + 2], b.labels[i]);
+            if g == [9.0, 9.0] {
+                assert_eq!(e, 0.0, "the given goal of a failed rollout is a negative");
+                given += 1;
+            } else {
+                assert_eq!(e, 1.0);
+                assert!(g[0] > s[0] && g[0] <= 4.0 && g[1] == 0.0, "({s:?}, {g:?}) is not reached later");
+                later += 1;
+            }
+        }
+        assert_eq!((given, later), (4, 4 * hindsight));
+    }
+    // A rollout ended by a manual reset gives no hindsight pairs.
+    let (mut agent, _env) = rsa(RsaConfig::default(), 0.3, 2.0);
+    agent.cur.rollout = vec![0.0, 0.0, 1.0, 0.0];
+    agent.cur.rollout_ag = vec![1.0, 0.0, 2.0, 0.0];
+    agent.end_forward(Outcome::Aborted, None);
+    assert_eq!(agent.b_f.len(), 2);
+}
