@@ -27,7 +27,7 @@ pub mod trainer;
 
 pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, assert_send};
 pub use agent_probe::{AgentProbe, assert_probe_shapes};
-pub use checkpoint::{Checkpoint, bytes_b64, from_bytes, to_bytes};
+pub use checkpoint::{Checkpoint, as_json, bytes_b64, from_bytes, to_bytes};
 pub use data_request::DataRequest;
 pub use env::{Env, EnvEvent, EnvFactory, Episode, Observation};
 pub use error::{EnvError, Error, ModelError};

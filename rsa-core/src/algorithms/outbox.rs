@@ -9,6 +9,7 @@ use crate::{AgentEvent, Feedback, Phase, Stats};
 /// Events, phase end and reset request pending for the next [`Feedback`].
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Outbox {
+    #[serde(with = "crate::checkpoint::as_json")]
     events: Vec<AgentEvent>,
     phase_ended: bool,
     request_reset: Option<String>,

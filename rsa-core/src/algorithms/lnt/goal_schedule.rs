@@ -75,6 +75,7 @@ impl GoalSchedule {
 /// The running goal source of one agent: the schedule, the reservoir and the current goal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GoalSource {
+    #[serde(with = "crate::checkpoint::as_json")]
     schedule: GoalSchedule,
     reservoir: Candidates,
     goal: Vec<f32>,

@@ -115,6 +115,9 @@ struct RsaState {
     candidates: Candidates,
     rng: Rng,
     cur: Cursor,
+    /// Visited states buffered for the next explorer update (up to its batch; lost before, so a
+    /// resumed run's counts drifted from the uninterrupted run's).
+    visited: Vec<f32>,
 }
 
 impl Rsa {
@@ -280,6 +283,7 @@ impl Agent for Rsa {
             candidates: self.candidates.clone(),
             rng: self.rng.clone(),
             cur: self.cur.clone(),
+            visited: self.scratch.visited.clone(),
         })?)
     }
 
@@ -299,6 +303,7 @@ impl Agent for Rsa {
         self.candidates = s.candidates;
         self.rng = s.rng;
         self.cur = s.cur;
+        self.scratch.visited = s.visited;
         Ok(())
     }
 }
