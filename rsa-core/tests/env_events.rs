@@ -72,7 +72,7 @@ fn env_events_are_logged_once_each_with_their_step() {
     let ev =
         Evaluator::new(f.make(1).expect("eval env"), &EvaluatorConfig { episodes: 2, horizon: 5, seed: 1 });
     let sup = Supervisor::new(SupervisorConfig { patience: 10 }, stream(0, "sup"));
-    let tc = TrainerConfig { steps: 100, eval_every: 100, checkpoint_every: 0 };
+    let tc = TrainerConfig { steps: 100, eval_every: 100, checkpoint_every: 0, ..TrainerConfig::default() };
     Trainer::new(tc, env, Box::new(agent), sup, ev, Some(run_dir)).run(&mut ()).expect("run");
     let text = std::fs::read_to_string(dir.join("events.jsonl")).expect("events");
     let env_lines: Vec<&str> = text.lines().filter(|l| l.contains(r#""event":"env""#)).collect();

@@ -228,7 +228,8 @@ fn smoke_training_on_the_trap_room_with_save_load() {
         assert_eq!(agent.name(), name);
         let ev = Evaluator::new(f.make(1).unwrap(), &EvaluatorConfig { episodes: 5, horizon: 20, seed: 1 });
         let sup = Supervisor::new(SupervisorConfig::default(), stream(0, "sup"));
-        let tc = TrainerConfig { steps: 2000, eval_every: 500, checkpoint_every: 0 };
+        let tc =
+            TrainerConfig { steps: 2000, eval_every: 500, checkpoint_every: 0, ..TrainerConfig::default() };
         let mut tr = Trainer::new(tc, env, Box::new(agent), sup, ev, None);
         let s = tr.run(&mut ()).unwrap();
         assert_eq!(s.env_steps, 2000);

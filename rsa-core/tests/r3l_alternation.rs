@@ -140,7 +140,7 @@ fn smoke_training_on_the_trap_room_with_save_load() {
     let a = agent(R3lConfig { t_forward: 20, t_perturb: 20, ..R3lConfig::multi_goal() }, env.as_ref());
     let ev = Evaluator::new(f.make(1).unwrap(), &EvaluatorConfig { episodes: 5, horizon: 20, seed: 1 });
     let sup = Supervisor::new(SupervisorConfig { patience: 10 }, stream(0, "sup"));
-    let tc = TrainerConfig { steps: 3000, eval_every: 1000, checkpoint_every: 0 };
+    let tc = TrainerConfig { steps: 3000, eval_every: 1000, checkpoint_every: 0, ..TrainerConfig::default() };
     let mut tr = Trainer::new(tc, env, Box::new(a), sup, ev, None);
     let s = tr.run(&mut ()).unwrap();
     assert_eq!(s.env_steps, 3000);

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use rsa_core::trainer::{Evaluator, RunDir, Supervisor, Trainer};
+use rsa_core::trainer::{Evaluator, Resumed, RunDir, Supervisor, Trainer};
 use rsa_core::{EnvFactory, TaskInfo, stream};
 
 use crate::{ExperimentConfig, PluginError, Registry};
@@ -18,11 +18,15 @@ pub struct Experiment {
     pub factory: Box<dyn EnvFactory>,
     /// What the algorithm was told about the task.
     pub task: TaskInfo,
+    /// How the run was resumed (with `resume`): the checkpoint, the ones skipped and why.
+    pub resumed: Option<Resumed>,
 }
 
 impl Experiment {
     /// Builds everything. With `out`, writes `config.toml` there and logs metrics and events;
-    /// with `resume`, reopens `out` and restores its latest checkpoint.
+    /// with `resume`, reopens `out`, restores its newest checkpoint that verifies and cuts its
+    /// logs back to that step (the caller writes a changed `config.toml`, see
+    /// [`ExperimentConfig::resume_changes`]).
     pub fn build(
         config: &ExperimentConfig,
         registry: &Registry,
@@ -46,9 +50,10 @@ impl Experiment {
             None => None,
         };
         let mut trainer = Trainer::new(config.train.clone(), env, agent, supervisor, evaluator, run_dir);
+        let mut resumed = None;
         if resume && let Some(p) = out {
-            trainer.resume_from(p).map_err(|e| PluginError::build("the resumed run", e))?;
+            resumed = Some(trainer.resume_from(p).map_err(|e| PluginError::build("the resumed run", e))?);
         }
-        Ok(Self { trainer, factory, task })
+        Ok(Self { trainer, factory, task, resumed })
     }
 }

@@ -11,14 +11,16 @@
 //! - **evaluation**: the fixed, seeded set of `(initial state, goal)` episodes run greedily by the
 //!   [`Evaluator`] on its own env instance every `eval_every` env steps.
 
+mod checkpoint_file;
 mod evaluator;
 mod progress;
 mod run_dir;
 mod supervisor;
 mod training_loop;
 
+pub use checkpoint_file::{WRITE_POINTS, WriteFault};
 pub use evaluator::{EvalResult, Evaluator, EvaluatorConfig};
 pub use progress::{Progress, ProgressInfo, Summary};
-pub use run_dir::{MetricsRow, RunDir, TrainerEvent};
+pub use run_dir::{ConfigChange, EventKind, LoopEvent, MetricsRow, RunDir, TrainerEvent, Truncated};
 pub use supervisor::{Supervisor, SupervisorConfig};
-pub use training_loop::{Trainer, TrainerConfig};
+pub use training_loop::{Resumed, Trainer, TrainerConfig};

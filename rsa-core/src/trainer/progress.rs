@@ -36,6 +36,10 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// Run directory, if any.
     pub run_dir: Option<String>,
+    /// Stopped by a signal (SIGINT/SIGTERM) before `train.steps`.
+    pub interrupted: bool,
+    /// The last checkpoint written or resumed from, if any.
+    pub last_checkpoint: Option<String>,
 }
 
 /// Receives progress; every method has a no-op default, and `()` reports nothing.

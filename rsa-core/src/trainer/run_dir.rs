@@ -85,7 +85,49 @@ pub enum LoopEvent {
         /// Path.
         path: String,
     },
+    /// The run was resumed from a checkpoint (logged at the checkpoint's step).
+    Resumed {
+        /// The checkpoint file.
+        checkpoint: String,
+        /// Newer checkpoint files that failed verification, each with the reason.
+        skipped: Vec<String>,
+        /// Whether the env was restored bit-exactly (replay verified against the saved state).
+        env_exact: bool,
+    },
+    /// `--set` on resume changed config values from this step on.
+    ConfigChanged {
+        /// One entry per changed key.
+        changes: Vec<ConfigChange>,
+    },
+    /// SIGINT or SIGTERM: the run stopped after this step and wrote a final checkpoint.
+    Interrupted {
+        /// The final checkpoint.
+        checkpoint: String,
+    },
 }
+
+/// A config value changed on resume.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConfigChange {
+    /// Dotted key, e.g. `train.steps`.
+    pub key: String,
+    /// The value before (TOML text).
+    pub from: String,
+    /// The value from now on (TOML text).
+    pub to: String,
+}
+
+/// What [`RunDir::truncate_to`] cut from the logs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Truncated {
+    /// Rows of `metrics.csv` dropped (after the step, or a torn last line).
+    pub metrics_rows: usize,
+    /// Lines of `events.jsonl` dropped (after the step, or a torn or unreadable line).
+    pub event_lines: usize,
+}
+
+/// Names whose presence marks a directory as a run directory.
+const RUN_FILES: [&str; 4] = ["config.toml", "metrics.csv", "events.jsonl", "checkpoints"];
 
 /// Writers of a run directory.
 pub struct RunDir {
@@ -96,12 +138,12 @@ pub struct RunDir {
 
 impl RunDir {
     /// Creates (or, with `resume`, reopens for appending) the run directory at `path` and writes
-    /// the resolved config.
+    /// the resolved config (atomically). A resumed run's logs are cut back with
+    /// [`RunDir::truncate_to`] once its checkpoint is known.
     pub fn create(path: &Path, resolved_config: &str, resume: bool) -> Result<Self, Error> {
         std::fs::create_dir_all(path.join("checkpoints")).map_err(|e| Error::io(path, e))?;
-        let cfg = path.join("config.toml");
         if !resume {
-            std::fs::write(&cfg, resolved_config).map_err(|e| Error::io(&cfg, e))?;
+            Self::write_config(path, resolved_config)?;
         }
         let open = |name: &str| -> Result<File, Error> {
             let p = path.join(name);
@@ -119,6 +161,33 @@ impl RunDir {
         }
         let events = BufWriter::new(open("events.jsonl")?);
         Ok(Self { path: path.to_path_buf(), metrics, events })
+    }
+
+    /// Whether `path` holds files of a run (`config.toml`, `metrics.csv`, `events.jsonl` or a
+    /// non-empty `checkpoints/`): such a directory must be resumed or cleared, never reused.
+    pub fn holds_a_run(path: &Path) -> bool {
+        RUN_FILES.iter().any(|n| {
+            let p = path.join(n);
+            if *n == "checkpoints" {
+                std::fs::read_dir(&p).map(|mut d| d.next().is_some()).unwrap_or(false)
+            } else {
+                p.exists()
+            }
+        })
+    }
+
+    /// Replaces `config.toml` atomically (temporary file, fsync, rename, fsync of the directory).
+    pub fn write_config(path: &Path, text: &str) -> Result<(), Error> {
+        let cfg = path.join("config.toml");
+        let tmp = path.join("config.toml.tmp");
+        let write = || -> std::io::Result<()> {
+            let mut f = File::create(&tmp)?;
+            f.write_all(text.as_bytes())?;
+            f.sync_all()?;
+            std::fs::rename(&tmp, &cfg)
+        };
+        write().map_err(|e| Error::io(&cfg, e))?;
+        super::checkpoint_file::sync_dir(path)
     }
 
     /// The directory.
@@ -157,6 +226,39 @@ impl RunDir {
         self.events.flush().and_then(|()| self.metrics.flush()).map_err(|e| Error::io(p, e))
     }
 
+    /// Flushes both logs and fsyncs them: what they hold survives a crash from here on.
+    pub fn sync(&mut self) -> Result<(), Error> {
+        self.flush()?;
+        let sync = |w: &BufWriter<File>, name: &str| {
+            w.get_ref().sync_data().map_err(|e| Error::io(self.path.join(name), e))
+        };
+        sync(&self.metrics, "metrics.csv")?;
+        sync(&self.events, "events.jsonl")
+    }
+
+    /// Cuts `metrics.csv` and `events.jsonl` back to the rows and events of env steps `<= step`
+    /// (the state of a checkpoint at `step`), dropping a torn last line (no final newline) and
+    /// anything after a line that does not parse; restores a missing metrics header.
+    pub fn truncate_to(&mut self, step: u64) -> Result<Truncated, Error> {
+        self.flush()?;
+        let metrics_rows = cut_log(&self.path.join("metrics.csv"), step, |line, i| {
+            if i == 0 {
+                return (line == METRICS_HEADER).then_some(0);
+            }
+            line.split(',').next()?.parse::<u64>().ok()
+        })?;
+        let mp = self.path.join("metrics.csv");
+        if std::fs::metadata(&mp).map(|m| m.len() == 0).unwrap_or(true) {
+            writeln!(self.metrics, "{METRICS_HEADER}")
+                .and_then(|()| self.metrics.flush())
+                .map_err(|e| Error::io(&mp, e))?;
+        }
+        let event_lines = cut_log(&self.path.join("events.jsonl"), step, |line, _| {
+            serde_json::from_str::<serde_json::Value>(line).ok()?.get("step")?.as_u64()
+        })?;
+        Ok(Truncated { metrics_rows, event_lines })
+    }
+
     /// Reads `metrics.csv` of a run directory.
     pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>, Error> {
         let p = path.join("metrics.csv");
@@ -180,4 +282,38 @@ impl RunDir {
         }
         Ok(rows)
     }
+}
+
+/// Keeps the longest prefix of complete lines of `path` whose `step_of(line, index)` is `<= step`
+/// and truncates the rest; returns how many lines (torn ones included) were dropped.
+fn cut_log(path: &Path, step: u64, step_of: impl Fn(&str, usize) -> Option<u64>) -> Result<usize, Error> {
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(Error::io(path, e)),
+    };
+    let mut keep = 0usize;
+    let mut kept_lines = 0usize;
+    let mut total = 0usize;
+    let mut cutting = false;
+    for (i, chunk) in bytes.split_inclusive(|b| *b == b'\n').enumerate() {
+        total += 1;
+        if cutting {
+            continue;
+        }
+        let complete = chunk.last() == Some(&b'\n');
+        let line = std::str::from_utf8(&chunk[..chunk.len() - usize::from(complete)]).ok();
+        match line.filter(|_| complete).and_then(|l| step_of(l, i)) {
+            Some(s) if s <= step => {
+                keep += chunk.len();
+                kept_lines += 1;
+            }
+            _ => cutting = true,
+        }
+    }
+    if keep < bytes.len() {
+        let f = OpenOptions::new().write(true).open(path).map_err(|e| Error::io(path, e))?;
+        f.set_len(keep as u64).and_then(|()| f.sync_data()).map_err(|e| Error::io(path, e))?;
+    }
+    Ok(total - kept_lines)
 }
