@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// How success `||m(s) - g|| < eps` is judged for a task.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SuccessCriterion {
     /// Euclidean distance between achieved and desired goal below `eps`.
     L2 {

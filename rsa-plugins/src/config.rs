@@ -1,7 +1,7 @@
 //! The experiment config schema: one TOML file, `deny_unknown_fields` everywhere, defaults for
 //! everything but the plugin names, validation that names the field and the allowed values.
 
-use rsa_core::trainer::{EvaluatorConfig, SupervisorConfig, TrainerConfig};
+use rsa_core::trainer::{ConfigChange, EvaluatorConfig, SupervisorConfig, TrainerConfig};
 use serde::{Deserialize, Serialize};
 
 use crate::{PluginError, PluginKind, Registry};
@@ -67,6 +67,13 @@ fn one() -> usize {
     1
 }
 
+/// Largest config text accepted (bytes): a config is a page of settings, not data.
+pub const MAX_CONFIG_BYTES: usize = 1 << 20;
+
+/// Keys `--set` may change on `--resume`: the loop's schedule, not what was learned or how.
+pub const RESUMABLE_KEYS: [&str; 5] =
+    ["train.steps", "train.eval_every", "train.checkpoint_every", "train.keep_checkpoints", "threads"];
+
 /// The default experiment (RSA on PointIMaze-Trap), embedded in the binary.
 pub const DEFAULT_CONFIG: &str = include_str!("../../configs/default.toml");
 
@@ -85,12 +92,17 @@ impl ExperimentConfig {
 
     /// Parses TOML text, applies `key.path=value` overrides, checks the schema and ranges, and
     /// resolves every plugin section against `registry` (defaults merged, names checked).
+    /// Texts over [`MAX_CONFIG_BYTES`] and non-finite numbers (`nan`, `inf`) anywhere are refused.
     pub fn load(text: &str, overrides: &[String], registry: &Registry) -> Result<Self, PluginError> {
+        if text.len() > MAX_CONFIG_BYTES {
+            return Err(PluginError::TooLarge { what: "the config".into(), limit: MAX_CONFIG_BYTES });
+        }
         let mut table: toml::Table =
             text.parse().map_err(|e: toml::de::Error| PluginError::Parse(e.to_string()))?;
         for o in overrides {
             apply_override(&mut table, o)?;
         }
+        reject_non_finite(&toml::Value::Table(table.clone()), "")?;
         let mut cfg: ExperimentConfig =
             table.try_into().map_err(|e: toml::de::Error| PluginError::Parse(e.message().to_string()))?;
         cfg.validate()?;
@@ -114,6 +126,45 @@ impl ExperimentConfig {
         positive("supervisor.patience", self.supervisor.patience)?;
         positive("threads", self.threads as u64)?;
         Ok(())
+    }
+
+    /// The changes from `old` (a run's `config.toml`) to `self` (it with `--set` overrides) for
+    /// `--resume`: only [`RESUMABLE_KEYS`] may change; any other change is refused, naming it.
+    pub fn resume_changes(&self, old: &Self) -> Result<Vec<ConfigChange>, PluginError> {
+        let flat = |c: &Self| -> Result<Vec<(String, String)>, PluginError> {
+            let v = toml::Value::try_from(c).map_err(|e| PluginError::Parse(e.to_string()))?;
+            let mut out = vec![];
+            flatten("", &v, &mut out);
+            Ok(out)
+        };
+        let (before, after) = (flat(old)?, flat(self)?);
+        let get =
+            |v: &[(String, String)], k: &str| v.iter().find(|(key, _)| key == k).map(|(_, x)| x.clone());
+        let mut keys: Vec<&String> = before.iter().chain(after.iter()).map(|(k, _)| k).collect();
+        keys.sort();
+        keys.dedup();
+        let mut changes = vec![];
+        for k in keys {
+            let (from, to) = (get(&before, k), get(&after, k));
+            if from == to {
+                continue;
+            }
+            let (from, to) =
+                (from.unwrap_or_else(|| "(unset)".into()), to.unwrap_or_else(|| "(unset)".into()));
+            if !RESUMABLE_KEYS.contains(&k.as_str()) {
+                return Err(PluginError::invalid(
+                    k.clone(),
+                    format!("{from} -> {to}"),
+                    format!(
+                        "cannot change on --resume (the checkpoint was trained with {from}); only {} may; \
+                         start a new run with --out for other values",
+                        RESUMABLE_KEYS.join(", ")
+                    ),
+                ));
+            }
+            changes.push(ConfigChange { key: k.clone(), from, to });
+        }
+        Ok(changes)
     }
 
     fn sections_mut(&mut self) -> Vec<(PluginKind, &'static str, &mut PluginSection)> {
@@ -149,6 +200,35 @@ impl ExperimentConfig {
             .map_err(|e| PluginError::Parse(format!("serialising the config: {e}")))?;
         shortest_floats(&mut v);
         toml::to_string(&v).map_err(|e| PluginError::Parse(format!("serialising the config: {e}")))
+    }
+}
+
+/// Dotted keys and TOML texts of every leaf of `v` (arrays are leaves).
+fn flatten(prefix: &str, v: &toml::Value, out: &mut Vec<(String, String)>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, v) in t {
+                let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                flatten(&key, v, out);
+            }
+        }
+        other => out.push((prefix.to_string(), other.to_string())),
+    }
+}
+
+/// Refuses NaN and infinite floats anywhere in the config, naming the dotted key.
+fn reject_non_finite(v: &toml::Value, path: &str) -> Result<(), PluginError> {
+    match v {
+        toml::Value::Float(f) if !f.is_finite() => {
+            Err(PluginError::invalid(path, f, "a finite number (nan and inf are not allowed)"))
+        }
+        toml::Value::Table(t) => t.iter().try_for_each(|(k, v)| {
+            reject_non_finite(v, &if path.is_empty() { k.clone() } else { format!("{path}.{k}") })
+        }),
+        toml::Value::Array(a) => {
+            a.iter().enumerate().try_for_each(|(i, v)| reject_non_finite(v, &format!("{path}[{i}]")))
+        }
+        _ => Ok(()),
     }
 }
 

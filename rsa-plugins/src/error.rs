@@ -6,9 +6,17 @@ use thiserror::Error;
 /// Everything that can go wrong between a TOML file and a built experiment.
 #[derive(Debug, Error)]
 pub enum PluginError {
-    /// The TOML could not be parsed or does not match the schema.
-    #[error("config: {0}")]
+    /// The TOML could not be parsed or does not match the schema (long lines of the message are cut).
+    #[error("config: {}", clip(.0))]
     Parse(String),
+    /// An input is larger than allowed.
+    #[error("{what} is larger than {limit} bytes; a config holds settings, not data")]
+    TooLarge {
+        /// What was read.
+        what: String,
+        /// The limit in bytes.
+        limit: usize,
+    },
     /// A plugin name is not registered for its kind.
     #[error("`{field}` = \"{name}\": no {kind} of that name{}; registered: {}",
         suggestion.as_ref().map(|s| format!(" (did you mean \"{s}\"?)")).unwrap_or_default(), known.join(", "))]
@@ -25,7 +33,7 @@ pub enum PluginError {
         suggestion: Option<String>,
     },
     /// A field holds a value outside its allowed range.
-    #[error("`{field}` = {value}: {allowed}")]
+    #[error("`{}` = {}: {}", clip(field), clip(value), clip(allowed))]
     Invalid {
         /// Dotted path of the field.
         field: String,
@@ -53,7 +61,7 @@ pub enum PluginError {
         name: String,
     },
     /// Building the plugin failed.
-    #[error("building {what}: {detail}")]
+    #[error("building {what}: {}", clip(detail))]
     Build {
         /// Which plugin.
         what: String,
@@ -75,6 +83,34 @@ impl PluginError {
     pub fn build(what: impl Into<String>, e: impl std::fmt::Display) -> Self {
         PluginError::Build { what: what.into(), detail: e.to_string() }
     }
+}
+
+/// Longest line kept in a message, in characters.
+const MAX_LINE: usize = 200;
+/// Most lines kept in a message.
+const MAX_LINES: usize = 12;
+
+/// Cuts a message for the terminal: each line to [`MAX_LINE`] characters, at most [`MAX_LINES`]
+/// lines, saying how much was left out (a 10 MB array must not come back as a 10 MB error).
+pub fn clip(text: &str) -> String {
+    let mut out = String::new();
+    let lines: Vec<&str> = text.lines().collect();
+    for (i, line) in lines.iter().take(MAX_LINES).enumerate() {
+        if i > 0 {
+            out.push('\n');
+        }
+        let n = line.chars().count();
+        if n > MAX_LINE {
+            out.extend(line.chars().take(MAX_LINE));
+            out.push_str(&format!("... ({} more characters)", n - MAX_LINE));
+        } else {
+            out.push_str(line);
+        }
+    }
+    if lines.len() > MAX_LINES {
+        out.push_str(&format!("\n... ({} more lines)", lines.len() - MAX_LINES));
+    }
+    out
 }
 
 /// Closest of `known` to `name` by edit distance, if reasonably close.

@@ -14,8 +14,10 @@ mod error;
 mod experiment;
 mod registry;
 
-pub use config::{DEFAULT_CONFIG, ExperimentConfig, PluginSection, apply_override};
-pub use error::{PluginError, closest};
+pub use config::{
+    DEFAULT_CONFIG, ExperimentConfig, MAX_CONFIG_BYTES, PluginSection, RESUMABLE_KEYS, apply_override,
+};
+pub use error::{PluginError, clip, closest};
 pub use experiment::Experiment;
 pub use registry::{
     BuildContext, PluginConfig, PluginKind, PluginSpec, Registry, merge_tables, parse_params,

@@ -212,7 +212,7 @@ impl<T> Table<Build<T>> {
 }
 
 /// Tag keys of internally tagged config enums (`kind = "rbf_grid"`, `mode = "relative"`).
-const ENUM_TAGS: [&str; 2] = ["kind", "mode"];
+const ENUM_TAGS: [&str; 3] = ["kind", "mode", "strategy"];
 
 /// Merges `over` into `base` recursively (tables merge, everything else replaces). A table that
 /// names another variant of a tagged enum than the default (a different `kind` or `mode`)

@@ -4,7 +4,7 @@ use crate::SuccessCriterion;
 
 /// How sampled transitions get their goals.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(tag = "strategy", rename_all = "snake_case")]
+#[serde(from = "RelabelSpec", into = "RelabelSpec")]
 pub enum Relabel {
     /// Keep the stored goal and reward.
     None,
@@ -14,6 +14,34 @@ pub enum Relabel {
         /// Relabelled goals per real goal (HER's k; default 4).
         k: usize,
     },
+}
+
+/// The config form of [`Relabel`] (`strategy = "none" | "future"`): `none` as an empty struct
+/// variant, since serde ignores `deny_unknown_fields` on the unit variants of an internally tagged
+/// enum (`{ strategy = "none", kk = 4 }` would pass).
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(tag = "strategy", rename_all = "snake_case", deny_unknown_fields)]
+enum RelabelSpec {
+    None {},
+    Future { k: usize },
+}
+
+impl From<RelabelSpec> for Relabel {
+    fn from(s: RelabelSpec) -> Self {
+        match s {
+            RelabelSpec::None {} => Relabel::None,
+            RelabelSpec::Future { k } => Relabel::Future { k },
+        }
+    }
+}
+
+impl From<Relabel> for RelabelSpec {
+    fn from(r: Relabel) -> Self {
+        match r {
+            Relabel::None => RelabelSpec::None {},
+            Relabel::Future { k } => RelabelSpec::Future { k },
+        }
+    }
 }
 
 /// The goal-reaching reward: `success_reward` when `m(s')` reaches `g`, else `step_reward`

@@ -169,6 +169,9 @@ impl RsaConfig {
         if let Some(p) = self.reset_penalty.filter(|p| !(p.is_finite() && *p >= 0.0)) {
             return bad("reset_penalty", p.to_string(), "a number >= 0 (or leave it out: penalty)");
         }
+        if !(self.bonus_scale.is_finite() && self.bonus_scale >= 0.0) {
+            return bad("bonus_scale", self.bonus_scale.to_string(), "a number >= 0");
+        }
         self.forward.validate(&format!("{section}.forward"))?;
         self.reset.validate(&format!("{section}.reset"))
     }
