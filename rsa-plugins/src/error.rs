@@ -33,7 +33,7 @@ pub enum PluginError {
         suggestion: Option<String>,
     },
     /// A field holds a value outside its allowed range.
-    #[error("`{}` = {}: {}", clip(field), clip(value), clip(allowed))]
+    #[error("`{}` = {}: {allowed}", clip(field), clip(value))]
     Invalid {
         /// Dotted path of the field.
         field: String,
