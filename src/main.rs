@@ -15,6 +15,13 @@ fn main() -> ExitCode {
         .init();
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of stdout went away (`rsa tasks | head -1`): nothing left to say.
+        Err(cli::CliError::BrokenPipe) => ExitCode::SUCCESS,
+        // 130 = 128 + SIGINT, what a shell reports for a job stopped by Ctrl-C.
+        Err(e @ cli::CliError::Interrupted { .. }) => {
+            eprintln!("{e}");
+            ExitCode::from(130)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)

@@ -152,9 +152,9 @@ pub struct LearnerArgs {
 
 fn print<T: serde::Serialize + std::fmt::Debug>(report: &T, json: bool) -> Result<(), CliError> {
     if json {
-        println!("{}", serde_json::to_string_pretty(report).map_err(|e| CliError::Render(e.to_string()))?);
+        outln!("{}", serde_json::to_string_pretty(report).map_err(|e| CliError::Render(e.to_string()))?);
     } else {
-        println!("{report:#?}");
+        outln!("{report:#?}");
     }
     Ok(())
 }
@@ -187,7 +187,7 @@ pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
             if a.json {
                 print(&r, true)
             } else {
-                println!("{r}");
+                outln!("{r}");
                 Ok(())
             }
         }

@@ -113,7 +113,7 @@ fn write_aggregate(out: &Path, algorithms: &[String], title: &str) -> Result<(),
         Ok(()) => eprintln!("wrote {}", png.display()),
         Err(e) => eprintln!("warning: no figure: {e}"),
     }
-    print!("{}", summary.to_markdown());
+    out!("{}", summary.to_markdown());
     eprintln!("wrote {} and {}", out.join("summary.csv").display(), out.join("summary.md").display());
     Ok(())
 }

@@ -25,9 +25,38 @@ pub enum CliError {
     /// Drawing or serialising output failed.
     #[error("{0}")]
     Render(String),
+    /// `--out` names a directory that already holds a run.
+    #[error(
+        "{path} already holds a run (config.toml, metrics or checkpoints); continue it with \
+         `rsa train --resume {path}`, or start over with `--force` (deletes it), or pick another --out"
+    )]
+    RunExists {
+        /// The directory.
+        path: String,
+    },
+    /// SIGINT or SIGTERM stopped training after a final checkpoint.
+    #[error("interrupted at env step {step}; resume with: rsa train --resume {dir}")]
+    Interrupted {
+        /// Env step of the final checkpoint.
+        step: u64,
+        /// The run directory.
+        dir: String,
+    },
+    /// Standard output was closed (e.g. by `| head`): the command ends quietly.
+    #[error("standard output closed")]
+    BrokenPipe,
 }
 
 impl CliError {
+    /// A failed write to stdout: [`CliError::BrokenPipe`] when the reader went away.
+    pub fn stdout(e: std::io::Error) -> Self {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            CliError::BrokenPipe
+        } else {
+            CliError::io("standard output", e)
+        }
+    }
+
     /// An io error about `path`.
     pub fn io(path: impl AsRef<std::path::Path>, source: std::io::Error) -> Self {
         CliError::Io { path: path.as_ref().display().to_string(), source }

@@ -1,6 +1,24 @@
 //! Command-line interface: argument types and dispatch. Every error is printed as one message
 //! naming the field and the allowed values, with exit code 2.
 
+/// `println!` to stdout that returns [`CliError::BrokenPipe`] from the enclosing function when
+/// stdout is closed (`rsa tasks | head -1`) instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*).map_err($crate::cli::CliError::stdout)?
+    }};
+}
+
+/// `print!` counterpart of [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let mut o = std::io::stdout().lock();
+        write!(o, $($arg)*).and_then(|()| o.flush()).map_err($crate::cli::CliError::stdout)?
+    }};
+}
+
 mod bench;
 mod compare;
 mod error;
@@ -70,9 +88,14 @@ pub struct TrainArgs {
     /// Run directory (default: runs/<algorithm>_<task>_s<seed>, numbered if it exists).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Resume the run in this directory from its latest checkpoint (uses its config.toml).
-    #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["config", "out"])]
+    /// Resume the run in this directory from its newest checkpoint that verifies (uses its
+    /// config.toml; `--set` may change only the loop's schedule: train.steps, train.eval_every,
+    /// train.checkpoint_every, train.keep_checkpoints, threads).
+    #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["config", "out", "force"])]
     pub resume: Option<PathBuf>,
+    /// Delete the run directory given with `--out` first if it holds a run.
+    #[arg(long)]
+    pub force: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -85,13 +108,10 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Train(a) => train::train(&registry, &a),
         Command::Config(a) => {
             let cfg = train::load_config(&registry, &a)?;
-            print!("{}", cfg.to_toml()?);
+            out!("{}", cfg.to_toml()?);
             Ok(())
         }
-        Command::Plugins => {
-            listing::plugins(&registry);
-            Ok(())
-        }
+        Command::Plugins => listing::plugins(&registry),
         Command::Tasks => listing::tasks(&registry),
         Command::Render(a) => render::render(&registry, &a),
         Command::Bench(c) => bench::bench(&registry, &c),

@@ -22,6 +22,6 @@ pub struct PlotArgs {
 pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
     let dirs: Vec<&std::path::Path> = a.run_dirs.iter().map(PathBuf::as_path).collect();
     plot_runs(&dirs, &a.out).map_err(|e| CliError::Render(e.to_string()))?;
-    println!("wrote {}", a.out.display());
+    outln!("wrote {}", a.out.display());
     Ok(())
 }

@@ -130,7 +130,7 @@ pub fn render(registry: &Registry, a: &RenderArgs) -> Result<(), CliError> {
     if let Some(scene) = hand_scene(registry, &a.task, &a.set)? {
         let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("{}.png", a.task)));
         rsa::render_hand::render_hand_png(&scene, &out).map_err(|e| CliError::Render(e.to_string()))?;
-        println!("wrote {}", out.display());
+        outln!("wrote {}", out.display());
         return Ok(());
     }
     let points = a.points.iter().map(|p| parse_point(p)).collect::<Result<Vec<_>, _>>()?;
@@ -150,6 +150,6 @@ pub fn render(registry: &Registry, a: &RenderArgs) -> Result<(), CliError> {
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("{}.png", a.task)));
     render_maze_png(&layout, &overlay, &out).map_err(|e| CliError::Render(e.to_string()))?;
-    println!("wrote {}", out.display());
+    outln!("wrote {}", out.display());
     Ok(())
 }

@@ -2,9 +2,11 @@
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-use rsa::core::trainer::{Progress, Summary};
-use rsa::plugins::{DEFAULT_CONFIG, Experiment, ExperimentConfig, Registry};
+use rsa::core::trainer::{Progress, RunDir, Summary};
+use rsa::plugins::{DEFAULT_CONFIG, Experiment, ExperimentConfig, MAX_CONFIG_BYTES, PluginError, Registry};
 
 use super::progress_bar::Bar;
 use super::{CliError, ConfigArgs, TrainArgs};
@@ -14,22 +16,29 @@ fn config_text(path: Option<&Path>) -> Result<String, CliError> {
     match path {
         None => Ok(DEFAULT_CONFIG.to_string()),
         Some(p) if p.as_os_str() == "-" || p == Path::new("/dev/stdin") => {
-            let mut s = String::new();
-            std::io::stdin().read_to_string(&mut s).map_err(|e| CliError::io("stdin", e))?;
-            Ok(s)
+            read_bounded(std::io::stdin().lock(), Path::new("stdin"))
         }
-        Some(p) => std::fs::read_to_string(p).map_err(|e| CliError::io(p, e)),
+        Some(p) => read_bounded(std::fs::File::open(p).map_err(|e| CliError::io(p, e))?, p),
     }
+}
+
+/// Reads at most [`MAX_CONFIG_BYTES`] of UTF-8 text (`--config /dev/zero` fails at once).
+fn read_bounded(r: impl Read, p: &Path) -> Result<String, CliError> {
+    let mut bytes = Vec::new();
+    r.take(MAX_CONFIG_BYTES as u64 + 1).read_to_end(&mut bytes).map_err(|e| CliError::io(p, e))?;
+    if bytes.len() > MAX_CONFIG_BYTES {
+        let what = format!("config {}", p.display());
+        return Err(PluginError::TooLarge { what, limit: MAX_CONFIG_BYTES }.into());
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        CliError::io(p, std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8 text: {e}")))
+    })
 }
 
 /// Loads, overrides, validates and resolves the config of `args`.
 pub fn load_config(registry: &Registry, args: &ConfigArgs) -> Result<ExperimentConfig, CliError> {
     let text = config_text(args.config.as_deref())?;
-    let mut overrides = args.set.clone();
-    if let Some(seed) = args.seed {
-        overrides.push(format!("seed={seed}"));
-    }
-    Ok(ExperimentConfig::load(&text, &overrides, registry)?)
+    Ok(ExperimentConfig::load(&text, &overrides(args), registry)?)
 }
 
 fn default_out(cfg: &ExperimentConfig) -> PathBuf {
@@ -43,30 +52,89 @@ fn default_out(cfg: &ExperimentConfig) -> PathBuf {
     p
 }
 
-/// Trains, printing a progress bar and a summary.
+/// The `--set` overrides of `args`, `--seed` included.
+fn overrides(args: &ConfigArgs) -> Vec<String> {
+    let mut o = args.set.clone();
+    if let Some(seed) = args.seed {
+        o.push(format!("seed={seed}"));
+    }
+    o
+}
+
+/// Trains, printing a progress bar and a summary. SIGINT/SIGTERM stop after the current step
+/// with a final checkpoint; a second one exits at once.
 pub fn train(registry: &Registry, args: &TrainArgs) -> Result<(), CliError> {
-    let (cfg, out, resume) = match &args.resume {
+    let (cfg, out, old) = match &args.resume {
         Some(dir) => {
             let p = dir.join("config.toml");
-            let text = std::fs::read_to_string(&p).map_err(|e| CliError::io(&p, e))?;
-            (ExperimentConfig::load(&text, &args.config.set, registry)?, dir.clone(), true)
+            let text = read_bounded(std::fs::File::open(&p).map_err(|e| CliError::io(&p, e))?, &p)?;
+            let old = ExperimentConfig::load(&text, &[], registry)?;
+            let cfg = ExperimentConfig::load(&text, &overrides(&args.config), registry)?;
+            (cfg, dir.clone(), Some(old))
         }
         None => {
             let cfg = load_config(registry, &args.config)?;
             let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
-            (cfg, out, false)
+            if RunDir::holds_a_run(&out) {
+                if !args.force {
+                    return Err(CliError::RunExists { path: out.display().to_string() });
+                }
+                std::fs::remove_dir_all(&out).map_err(|e| CliError::io(&out, e))?;
+                eprintln!("removed the run in {} (--force)", out.display());
+            }
+            (cfg, out, None)
         }
     };
-    let mut exp = Experiment::build(&cfg, registry, Some(&out), resume)?;
+    let changes = match &old {
+        Some(old) => cfg.resume_changes(old)?,
+        None => vec![],
+    };
+    let mut exp = Experiment::build(&cfg, registry, Some(&out), old.is_some())?;
+    if let Some(r) = &exp.resumed {
+        for (p, why) in &r.skipped {
+            eprintln!("skipped checkpoint {}: {why} (renamed to *.ckpt.bad)", p.display());
+        }
+        eprintln!("resumed from {} (env step {})", r.checkpoint.display(), r.env_step);
+        if r.truncated.metrics_rows + r.truncated.event_lines > 0 {
+            eprintln!(
+                "cut back to step {}: {} metrics rows and {} event lines written after the checkpoint",
+                r.env_step, r.truncated.metrics_rows, r.truncated.event_lines
+            );
+        }
+        if !r.env_exact {
+            eprintln!(
+                "warning: the task's state could not be replayed exactly; the run goes on from its saved observation"
+            );
+        }
+        if cfg.train.steps <= r.env_step && !changes.is_empty() {
+            return Err(PluginError::invalid(
+                "train.steps",
+                cfg.train.steps,
+                format!("more than the checkpoint's env step {} to train on", r.env_step),
+            )
+            .into());
+        }
+    }
+    if !changes.is_empty() {
+        RunDir::write_config(&out, &cfg.to_toml()?)?;
+        for c in &changes {
+            eprintln!("config {}: {} -> {} (recorded in config.toml and events.jsonl)", c.key, c.from, c.to);
+        }
+        exp.trainer.log_config_changes(changes)?;
+    }
+    exp.trainer.set_stop_flag(stop_on_signals());
     let start = exp.trainer.env_step();
     let mut bar: Box<dyn Progress> =
         if args.quiet { Box::new(()) } else { Box::new(Bar::new(cfg.train.steps, start)) };
     let summary = exp.trainer.run(bar.as_mut())?;
-    print_summary(&summary);
+    print_summary(&summary)?;
+    if summary.interrupted {
+        return Err(CliError::Interrupted { step: summary.env_steps, dir: out.display().to_string() });
+    }
     // The Fig. 4 layout of this run: success rate and cumulative manual resets.
     let curves = out.join("curves.png");
     match rsa::viz::plot_runs(&[out.as_path()], &curves) {
-        Ok(()) => println!(
+        Ok(()) => outln!(
             "curves           {}  (rsa viz {} draws the I and psi maps)",
             curves.display(),
             out.display()
@@ -76,20 +144,44 @@ pub fn train(registry: &Registry, args: &TrainArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn print_summary(s: &Summary) {
-    println!("algorithm        {}", s.algorithm);
-    println!("task             {}", s.task);
-    println!("env steps        {}", s.env_steps);
-    println!("final success    {:.1}%", 100.0 * s.final_success_rate);
+/// A flag set by the first SIGINT/SIGTERM (the trainer then stops after the current step); the
+/// second exits at once with code 130.
+fn stop_on_signals() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stop);
+    let installed = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            eprintln!("\nsecond interrupt: exiting now (the last checkpoint stays usable)");
+            std::process::exit(130);
+        }
+        eprintln!("\ninterrupt: finishing the current step and writing a checkpoint (again to exit at once)");
+    });
+    if let Err(e) = installed {
+        eprintln!(
+            "warning: no SIGINT/SIGTERM handler ({e}); an interrupt kills the run without a final checkpoint"
+        );
+    }
+    stop
+}
+
+fn print_summary(s: &Summary) -> Result<(), CliError> {
+    outln!("algorithm        {}", s.algorithm);
+    outln!("task             {}", s.task);
+    outln!("env steps        {}", s.env_steps);
+    outln!("final success    {:.1}%", 100.0 * s.final_success_rate);
     let causes: Vec<String> = s.resets_by_cause.iter().map(|(c, n)| format!("{c}: {n}")).collect();
     let causes = if causes.is_empty() { String::new() } else { format!(" ({})", causes.join(", ")) };
-    println!("manual resets    {}{causes}", s.manual_resets);
-    println!(
+    outln!("manual resets    {}{causes}", s.manual_resets);
+    outln!(
         "wall time        {:.1} s ({:.0} env steps/s)",
         s.wall_time_s,
         s.env_steps as f64 / s.wall_time_s.max(1e-9)
     );
     if let Some(d) = &s.run_dir {
-        println!("run directory    {d}  (metrics.csv, events.jsonl, config.toml)");
+        outln!("run directory    {d}  (metrics.csv, events.jsonl, config.toml)");
     }
+    if let Some(c) = &s.last_checkpoint {
+        outln!("last checkpoint  {c}");
+    }
+    Ok(())
 }

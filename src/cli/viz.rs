@@ -49,13 +49,13 @@ pub fn viz(registry: &Registry, a: &VizArgs) -> Result<(), CliError> {
                 MapKind::GoalsFromStart { start } => format!("I(s0=({}, {}), g)", start[0], start[1]),
                 MapKind::Psi => format!("psi(s, 0), lambda3 = {:.4}", c.lambda3),
             };
-            println!(
+            outln!(
                 "step {:>8}  {what:<34} min {lo:.3}  max {hi:.3}  marked {marked}/{}",
                 c.env_step,
                 out.grid.centres.len()
             );
         }
     }
-    println!("wrote {}", out.png.display());
+    outln!("wrote {}", out.png.display());
     Ok(())
 }
