@@ -217,7 +217,7 @@ fn ctrl_c_writes_a_final_checkpoint_and_says_how_to_resume() {
 
     // SIGTERM is the same as SIGINT.
     let end = format!("train.steps={}", step + 100_000);
-    let mut child = spawn(&["train", "--quiet", "--resume", run_s, "--set", &end]);
+    let child = spawn(&["train", "--quiet", "--resume", run_s, "--set", &end]);
     std::thread::sleep(Duration::from_millis(800));
     signal(&child, "-TERM");
     let out = child.wait_with_output().expect("wait");
