@@ -288,3 +288,45 @@ fn the_bullet_trap_maze_replays_bit_exactly_from_a_reset() {
         assert_eq!(bits(a.observe().state), bits(b.observe().state), "step {}", split + i);
     }
 }
+
+#[test]
+fn resumed_ant_trap_run_is_bit_identical_too() {
+    // The Bullet multibody ant (configs/ant-open-trap.toml) with tiny networks and horizons.
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/ant-open-trap.toml"))
+        .expect("config");
+    let small = [
+        "train.eval_every=300",
+        "train.checkpoint_every=600",
+        "eval.episodes=2",
+        "eval.horizon=50",
+        "forward_policy.actor.hidden=[16, 16]",
+        "forward_policy.critic.hidden=[16, 16]",
+        "reset_policy.actor.hidden=[16, 16]",
+        "reset_policy.critic.hidden=[16, 16]",
+        "forward_policy.batch_size=16",
+        "reset_policy.batch_size=16",
+        "algorithm.forward.warmup=100",
+        "algorithm.reset.warmup=100",
+        "algorithm.sf_warmup=200",
+        "algorithm.sie_warmup=200",
+        "algorithm.t_forward=60",
+        "algorithm.t_reset=60",
+        "explorer.kind=count",
+    ];
+    let with = |steps: &str| {
+        let mut s = small.to_vec();
+        s.push(steps);
+        load(&text, &s)
+    };
+    let whole = tempdir("ant-whole");
+    run(&with("train.steps=1800"), &whole, false);
+    let split = tempdir("ant-split");
+    run(&with("train.steps=1000"), &split, false);
+    let exp = run(&with("train.steps=1800"), &split, true);
+    let r = exp.resumed.as_ref().expect("resumed");
+    assert_eq!(r.env_step, 600);
+    assert!(r.env_exact, "the ant's world was not replayed bit-exactly");
+    assert_eq!(metrics_without_time(&split), metrics_without_time(&whole));
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&split);
+}

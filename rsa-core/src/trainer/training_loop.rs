@@ -280,7 +280,10 @@ impl Trainer {
                 self.state.wall_time_s = wall0 + started.elapsed().as_secs_f64();
                 self.save_checkpoint()?;
             }
-            if self.stop.as_ref().is_some_and(|f| f.load(Ordering::SeqCst)) {
+            // A signal during the last step changes nothing: the run is complete.
+            if self.state.env_step < self.cfg.steps
+                && self.stop.as_ref().is_some_and(|f| f.load(Ordering::SeqCst))
+            {
                 interrupted = true;
                 break;
             }
