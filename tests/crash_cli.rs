@@ -318,3 +318,27 @@ fn a_closed_stdout_ends_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(out.status.success(), "{err}");
 }
+
+#[test]
+fn compare_refuses_to_reuse_run_directories_unless_forced() {
+    let dir = tempdir("compare");
+    let out = dir.join("cmp");
+    // A run of an earlier compare, as it would have left it.
+    let old = out.join("rsa").join("seed_0");
+    std::fs::create_dir_all(&old).expect("dir");
+    std::fs::write(old.join("config.toml"), "seed = 0\n").expect("write");
+    let cfg = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/compare/toy-room-trap.toml");
+    let out_s = out.to_str().expect("path");
+    let base = ["compare", "--config", cfg, "--out", out_s, "--set", "compare.algorithms=[\"rsa\"]"];
+    let mut args = base.to_vec();
+    args.extend(["--set", "compare.seeds=[0]", "--set", "train.steps=60", "--set", "train.eval_every=30"]);
+    let o = rsa(&args);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("already hold runs") && err.contains("--force"), "{err}");
+    args.push("--force");
+    let o = rsa(&args);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(std::fs::read_to_string(old.join("config.toml")).expect("config").contains("[train]"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use rsa::core::trainer::RunDir;
 use rsa::plugins::Registry;
 use rsa::plugins::compare::{CompareConfig, RunOutcome, aggregate_dir, run_plan};
 
@@ -31,6 +32,9 @@ pub struct CompareArgs {
     /// Title of the figure (default: the task name).
     #[arg(long)]
     pub title: Option<String>,
+    /// Delete run directories of an earlier compare in `--out` first (they are refused otherwise).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs `rsa compare`.
@@ -50,7 +54,7 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
         return write_aggregate(dir, &algorithms, &title);
     }
     let Some(path) = &args.config else { return Ok(()) };
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
+    let text = super::train::read_config_file(path)?;
     let mut set = args.set.clone();
     if let Some(j) = args.jobs {
         set.push(format!("compare.jobs={j}"));
@@ -59,6 +63,24 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
     let task = task_of(&cfg).unwrap_or_else(|| "task".into());
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("compare_{task}")));
     let plan = cfg.plan(registry, &out)?;
+    // Never mix a new run into an old one's directory (checkpoints and logs of both).
+    let used: Vec<&PathBuf> = plan.runs.iter().map(|r| &r.dir).filter(|d| RunDir::holds_a_run(d)).collect();
+    if let Some(first) = used.first() {
+        if !args.force {
+            return Err(CliError::Failed(format!(
+                "{} of the {} run directories under {} already hold runs (e.g. {}); pass --force to \
+                 delete them first, or pick another --out",
+                used.len(),
+                plan.runs.len(),
+                out.display(),
+                first.display()
+            )));
+        }
+        for d in &used {
+            std::fs::remove_dir_all(d).map_err(|e| CliError::io(d, e))?;
+        }
+        eprintln!("removed {} earlier run directories under {} (--force)", used.len(), out.display());
+    }
     std::fs::create_dir_all(&out).map_err(|e| CliError::io(&out, e))?;
     let p = out.join("compare.toml");
     std::fs::write(&p, &text).map_err(|e| CliError::io(&p, e))?;

@@ -18,8 +18,13 @@ fn config_text(path: Option<&Path>) -> Result<String, CliError> {
         Some(p) if p.as_os_str() == "-" || p == Path::new("/dev/stdin") => {
             read_bounded(std::io::stdin().lock(), Path::new("stdin"))
         }
-        Some(p) => read_bounded(std::fs::File::open(p).map_err(|e| CliError::io(p, e))?, p),
+        Some(p) => read_config_file(p),
     }
+}
+
+/// Reads a config file with the bound of [`read_bounded`].
+pub fn read_config_file(p: &Path) -> Result<String, CliError> {
+    read_bounded(std::fs::File::open(p).map_err(|e| CliError::io(p, e))?, p)
 }
 
 /// Reads at most [`MAX_CONFIG_BYTES`] of UTF-8 text (`--config /dev/zero` fails at once).
@@ -67,7 +72,7 @@ pub fn train(registry: &Registry, args: &TrainArgs) -> Result<(), CliError> {
     let (cfg, out, old) = match &args.resume {
         Some(dir) => {
             let p = dir.join("config.toml");
-            let text = read_bounded(std::fs::File::open(&p).map_err(|e| CliError::io(&p, e))?, &p)?;
+            let text = read_config_file(&p)?;
             let old = ExperimentConfig::load(&text, &[], registry)?;
             let cfg = ExperimentConfig::load(&text, &overrides(&args.config), registry)?;
             (cfg, dir.clone(), Some(old))
