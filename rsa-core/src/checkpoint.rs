@@ -122,23 +122,28 @@ mod tests {
         assert_eq!(back.y.to_bits(), v.y.to_bits());
     }
 
+    /// An internally tagged enum, as the events and config choices that meet [`as_json`] are.
+    #[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+    #[serde(tag = "event", rename_all = "snake_case")]
+    enum Tagged {
+        Abort { psi: f32 },
+        Reset,
+    }
+
     #[test]
     fn tagged_enums_round_trip_through_as_json() {
         #[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
         struct WithEvents {
             #[serde(with = "as_json")]
-            events: Vec<crate::AgentEvent>,
+            events: Vec<Tagged>,
             xs: Vec<f32>,
         }
-        let v = WithEvents {
-            events: vec![crate::AgentEvent::Abort { psi: 0.25, lambda3: 0.5 }],
-            xs: vec![1.0, 2.0],
-        };
+        let v = WithEvents { events: vec![Tagged::Abort { psi: 0.25 }, Tagged::Reset], xs: vec![1.0, 2.0] };
         let back: WithEvents = from_bytes(&to_bytes(&v).unwrap()).unwrap();
         assert_eq!(back, v);
         // Without the adapter the binary format cannot read such a type, and says what to do.
         let plain = to_bytes(&v.events).unwrap();
-        let e = from_bytes::<Vec<crate::AgentEvent>>(&plain).unwrap_err();
+        let e = from_bytes::<Vec<Tagged>>(&plain).unwrap_err();
         assert!(e.to_string().contains("as_json"), "{e}");
     }
 
