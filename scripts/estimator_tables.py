@@ -68,7 +68,9 @@ def main(root):
                     "-" if src.get(o) is None or src[o].get(k) is None else f"{src[o][k]:.2f}" for o in order
                 )
                 rule = lambda k: " / ".join(
-                    "-" if src.get(o) is None or not src[o].get("rule") else f"{src[o]['rule'][k]:.2f}" for o in order
+                    "-" if src.get(o) is None or not src[o].get("rule") or src[o]["rule"].get(k) is None
+                    else f"{src[o]['rule'][k]:.2f}"
+                    for o in order
                 )
                 inf = " / ".join(
                     "-" if i.get("mean_distance") is None else f"{i['mean_distance']:.2f}" for i in c["informative"]
