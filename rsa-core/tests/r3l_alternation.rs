@@ -125,7 +125,7 @@ fn single_goal_stays_and_buffer_goals_vary() {
     let (name, single) = goals_of(GoalSchedule::Single { goal: vec![0.9, 0.9] });
     assert_eq!(name, "r3l");
     assert!(single.len() > 10 && single.iter().all(|(g, how)| g == &[0.9, 0.9] && how == "single"));
-    let (name, multi) = goals_of(GoalSchedule::Buffer { period: 2, reservoir: 64 });
+    let (name, multi) = goals_of(GoalSchedule::Buffer { period: 2, reservoir: 64, task_goals: 0.2 });
     assert_eq!(name, "r3l-mg");
     assert!(multi.iter().skip(1).any(|(_, how)| how == "buffer"));
     assert!(multi.iter().any(|(_, how)| how == "keep"), "period 2 keeps every other goal");

@@ -152,6 +152,13 @@ impl Lnt {
     }
 }
 
+impl Lnt {
+    /// The achieved goals the multi-goal schedule may draw from, row-major (for tests).
+    pub fn goal_reservoir(&self) -> &[f32] {
+        self.goals.reservoir_goals()
+    }
+}
+
 impl Agent for Lnt {
     fn name(&self) -> &str {
         if self.cfg.goals.is_multi_goal() { "lnt-mg" } else { "lnt" }
@@ -162,6 +169,10 @@ impl Agent for Lnt {
     }
 
     fn act(&mut self, obs: &Observation, action: &mut [f32]) -> Result<(), Error> {
+        if self.cur.phase == Phase::Forward && self.cur.t == 0 {
+            // The stretch before this episode ended without a manual reset: its goals count.
+            self.goals.commit_pending(&mut self.rng);
+        }
         if self.cur.phase == Phase::Forward {
             self.pi_f.act(&obs.state, &self.cur.g_k, ActMode::Explore, action);
             // Early abort: the reset critic says this action leads where the start is lost.
@@ -183,12 +194,16 @@ impl Agent for Lnt {
         Ok(self.cur.out.feedback(stats))
     }
 
-    fn on_manual_reset(&mut self, _obs: &Observation, _cause: &ResetCause) -> Result<(), Error> {
+    fn on_manual_reset(&mut self, _obs: &Observation, cause: &ResetCause) -> Result<(), Error> {
         // The human put the system into a start state: a fresh forward episode from there.
         self.pi_f.end_rollout();
         self.pi_r.end_rollout();
         self.cur.attempts = 0;
         self.cur.out.cancel_reset();
+        if *cause != ResetCause::Initial {
+            // The stretch that ended here ended where the supervisor had to step in.
+            self.goals.discard_pending();
+        }
         self.begin_forward();
         Ok(())
     }

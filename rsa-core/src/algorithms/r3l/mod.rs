@@ -150,6 +150,13 @@ impl R3l {
     }
 }
 
+impl R3l {
+    /// The achieved goals the multi-goal schedule may draw from, row-major (for tests).
+    pub fn goal_reservoir(&self) -> &[f32] {
+        self.goals.reservoir_goals()
+    }
+}
+
 impl Agent for R3l {
     fn name(&self) -> &str {
         if self.cfg.goals.is_multi_goal() { "r3l-mg" } else { "r3l" }
@@ -160,6 +167,10 @@ impl Agent for R3l {
     }
 
     fn act(&mut self, obs: &Observation, action: &mut [f32]) -> Result<(), Error> {
+        if self.cur.phase == Phase::Forward && self.cur.t == 0 {
+            // The stretch before this episode ended without a manual reset: its goals count.
+            self.goals.commit_pending(&mut self.rng);
+        }
         match self.cur.phase {
             Phase::Perturb => self.pi_p.act(&obs.state, &self.no_goal, ActMode::Explore, action),
             _ => self.pi_f.act(&obs.state, &self.cur.g_k, ActMode::Explore, action),
@@ -178,12 +189,16 @@ impl Agent for R3l {
         Ok(self.cur.out.feedback(stats))
     }
 
-    fn on_manual_reset(&mut self, _obs: &Observation, _cause: &ResetCause) -> Result<(), Error> {
+    fn on_manual_reset(&mut self, _obs: &Observation, cause: &ResetCause) -> Result<(), Error> {
         self.pi_f.end_rollout();
         self.pi_p.end_rollout();
         self.cur.since_manual = 0;
         self.cur.since_perturb = 0;
         self.cur.out.cancel_reset();
+        if *cause != ResetCause::Initial {
+            // The stretch that ended here ended where the supervisor had to step in.
+            self.goals.discard_pending();
+        }
         self.begin_forward();
         Ok(())
     }
