@@ -188,3 +188,28 @@ fn an_ablation_is_decided_by_its_name_whatever_the_printed_config_says() {
     let e = ExperimentConfig::load(TOY_RSA, &["algorithm.use_sf=true".into()], &reg).unwrap_err();
     assert!(e.to_string().contains("use_sf"), "{e}");
 }
+
+/// Ground truth of irreversibility reaches one algorithm only: LNT's privileged reset reward.
+#[test]
+fn only_lnt_asks_for_privileged_irreversibility() {
+    let reg = Registry::with_builtins();
+    let room = PointRoom::new(PointRoomConfig::with_corner_trap()).unwrap();
+    let task = TaskInfo::from_env(&room, 64, &mut stream(0, "pool"));
+    let with_algorithm = |table: &str| {
+        let (head, rest) = TOY_RSA.split_once("[algorithm]").unwrap();
+        let (_, tail) = rest.split_once("[forward_policy]").unwrap();
+        format!("{head}[algorithm]\n{table}\n[forward_policy]{tail}")
+    };
+    for kind in ["rsa", "rsa-no-sie", "rsa-no-sf", "lnt", "lnt-mg", "r3l", "r3l-mg"] {
+        let text = with_algorithm(&format!("kind = \"{kind}\""));
+        let cfg = ExperimentConfig::load(&text, &[], &reg).unwrap_or_else(|e| panic!("{kind}: {e}"));
+        let agent = reg.build_agent(&cfg, &task).unwrap_or_else(|e| panic!("{kind}: {e}"));
+        assert_eq!(agent.uses_privileged_irreversibility(), kind.starts_with("lnt"), "{kind}");
+    }
+    let text = with_algorithm("kind = \"lnt\"\nprivileged_trap_penalty = 0.0");
+    let cfg = ExperimentConfig::load(&text, &[], &reg).unwrap();
+    assert!(
+        !reg.build_agent(&cfg, &task).unwrap().uses_privileged_irreversibility(),
+        "penalty 0: no privilege"
+    );
+}

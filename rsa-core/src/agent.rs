@@ -107,6 +107,21 @@ pub trait Agent: Send {
     /// Learns from the step just taken and reports phase changes and requests.
     fn observe(&mut self, step: StepRecord<'_>) -> Result<Feedback, Error>;
 
+    /// True for an agent that uses privileged knowledge of irreversible states: LNT's reset reward,
+    /// the one exception the paper names ("privileged information about irreversible states in
+    /// the form of reset reward functions"). Only for such an agent the trainer calls
+    /// [`Agent::privileged_irreversible`] before each [`Agent::observe`]. No other algorithm may
+    /// return true (default: false).
+    fn uses_privileged_irreversibility(&self) -> bool {
+        false
+    }
+
+    /// Ground truth for the step about to be observed: is the state after it irreversible? Called
+    /// only when [`Agent::uses_privileged_irreversibility`] is true (default: ignored).
+    fn privileged_irreversible(&mut self, next_irreversible: bool) {
+        let _ = next_irreversible;
+    }
+
     /// Told after every manual reset (including the initial one) with the new observation.
     fn on_manual_reset(&mut self, obs: &Observation, cause: &ResetCause) -> Result<(), Error>;
 

@@ -1,7 +1,7 @@
 //! LNT and LNT-MG: the early-abort rule on the reset critic, the N-attempt manual-reset rule, the
 //! reset reward, and a short smoke training on the toy room with a save/load round trip.
 
-use rsa_core::algorithms::lnt::{GoalSchedule, Lnt, LntConfig, LntParts, RESET_FAILED_RULE};
+use rsa_core::algorithms::lnt::{GoalSchedule, Lnt, LntConfig, LntParts, QMin, RESET_FAILED_RULE};
 use rsa_core::builtin::UniformPolicyConfig;
 use rsa_core::testing::{PointRoomConfig, PointRoomFactory};
 use rsa_core::trainer::{Evaluator, EvaluatorConfig, Supervisor, SupervisorConfig, Trainer, TrainerConfig};
@@ -41,6 +41,48 @@ impl Policy for Scripted {
         }
     }
 }
+/// As [`Scripted`], with `Q = -100` right of `x = 0.7` and `Q = q_left` elsewhere.
+#[derive(Clone)]
+struct ScriptedQ {
+    q_left: f32,
+}
+impl Checkpoint for ScriptedQ {
+    fn save_state(&self) -> Result<Vec<u8>, ModelError> {
+        Ok(vec![])
+    }
+    fn load_state(&mut self, _: &[u8]) -> Result<(), ModelError> {
+        Ok(())
+    }
+}
+impl Policy for ScriptedQ {
+    fn state_dim(&self) -> usize {
+        2
+    }
+    fn goal_dim(&self) -> usize {
+        2
+    }
+    fn action_dim(&self) -> usize {
+        2
+    }
+    fn act_batch(&mut self, s: &[f32], g: &[f32], m: ActMode, a: &mut [f32]) {
+        Scripted { seek: true }.act_batch(s, g, m, a)
+    }
+}
+impl Learner for ScriptedQ {
+    fn update(&mut self, _: &TransitionBatch) -> Result<Stats, ModelError> {
+        Ok(Stats::new())
+    }
+    fn batch_size(&self) -> usize {
+        1
+    }
+    fn q_value(&mut self, s: &[f32], _: &[f32], _: &[f32], out: &mut [f32]) -> Result<(), ModelError> {
+        for (o, row) in out.iter_mut().zip(s.chunks_exact(2)) {
+            *o = if row[0] > 0.7 { -100.0 } else { self.q_left };
+        }
+        Ok(())
+    }
+}
+
 impl Learner for Scripted {
     fn update(&mut self, _: &TransitionBatch) -> Result<Stats, ModelError> {
         Ok(Stats::new())
@@ -67,7 +109,7 @@ fn task(env: &dyn Env) -> TaskInfo {
 fn cfg() -> LntConfig {
     LntConfig {
         q_warmup: 0,
-        q_min: -20.0,
+        q_min: QMin::Absolute { value: -20.0 },
         goals: GoalSchedule::Single { goal: vec![0.95, 0.5] },
         forward: rsa_core::algorithms::GoalPolicyConfig { warmup: 1, ..Default::default() },
         reset: rsa_core::algorithms::GoalPolicyConfig { warmup: 1, ..Default::default() },
@@ -250,4 +292,41 @@ fn smoke_training_on_the_trap_room_with_save_load() {
         fresh.act(&obs, &mut a).unwrap();
         assert!(a.iter().all(|v| v.is_finite() && v.abs() <= 1.0));
     }
+}
+
+/// The relative `q_min` calibrates itself: `2 x` the median `Q_reset` of the reset buffer. With
+/// `Q = -10` on the left of the room (where the reset policy mostly is) the threshold is -20 and
+/// the agent aborts right of `x = 0.7` (`Q = -100`); while no quantile exists, nothing is aborted.
+#[test]
+fn relative_q_min_is_twice_the_running_median_and_aborts_below_it() {
+    let mut env = room();
+    let t = task(env.as_ref());
+    let parts = LntParts {
+        forward: Box::new(ScriptedQ { q_left: -10.0 }),
+        reset: Box::new(ScriptedQ { q_left: -10.0 }),
+    };
+    let cfg = LntConfig {
+        q_min: QMin::Relative { factor: 2.0, quantile: 0.5 },
+        q_quantile_every: 10,
+        goals: GoalSchedule::Single { goal: vec![0.2, 0.5] },
+        ..cfg()
+    };
+    let mut agent = Lnt::new(cfg, t, parts, 1).unwrap();
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    assert_eq!(agent.q_min(), None, "no quantile yet");
+    let log = drive(&mut agent, env.as_mut(), 400);
+    assert_eq!(agent.q_min(), Some(-20.0), "2 x the median -10");
+    assert!(
+        log.iter().all(|(_, _, fb)| !fb.events.iter().any(|e| matches!(e, AgentEvent::Abort { .. }))),
+        "aborted where Q_reset = -10 > q_min"
+    );
+    // A forward action right of x = 0.7 (Q_reset = -100 < -20) is aborted.
+    let mut a = vec![0.0; 2];
+    while agent.phase() != Phase::Forward {
+        drive(&mut agent, env.as_mut(), 1);
+    }
+    env.set_state(&[0.8, 0.5]).unwrap();
+    agent.act(&env.observe(), &mut a).unwrap();
+    assert_eq!(agent.phase(), Phase::Reset, "no abort where Q_reset = -100 < q_min = -20");
+    assert_eq!(agent.aborts(), 1);
 }

@@ -249,6 +249,10 @@ impl Trainer {
                 self.env_events = events;
             }
             self.env.observe_into(&mut next.state, &mut next.achieved_goal);
+            if self.agent.uses_privileged_irreversibility() {
+                // LNT's privileged reset reward only (see `Agent::uses_privileged_irreversibility`).
+                self.agent.privileged_irreversible(self.env.is_irreversible());
+            }
             let fb = self.agent.observe(StepRecord {
                 obs: &obs,
                 action: &unit,

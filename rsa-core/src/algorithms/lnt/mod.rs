@@ -8,7 +8,7 @@ mod forward_phase;
 mod goal_schedule;
 mod reset_phase;
 
-pub use config::LntConfig;
+pub use config::{LntConfig, QMin};
 pub use goal_schedule::{GoalSchedule, GoalSource};
 
 use serde::{Deserialize, Serialize};
@@ -48,6 +48,13 @@ struct Cursor {
     q_supported: bool,
     aborts: u64,
     out: Outbox,
+    /// Privileged ground truth for the step being observed: its next state is irreversible
+    /// (the trap term of the reset reward; see `LntConfig::privileged_trap_penalty`).
+    #[serde(default)]
+    next_irreversible: bool,
+    /// Running quantile of `Q_reset` on the reset buffer (the relative `q_min`).
+    #[serde(default)]
+    q_ref: Option<f32>,
 }
 
 /// The LNT agent (LNT-MG with a [`GoalSchedule::Buffer`]).
@@ -96,6 +103,8 @@ impl Lnt {
             env_steps: 0,
             attempts: 0,
             q_supported: true,
+            next_irreversible: false,
+            q_ref: None,
             aborts: 0,
             out: Outbox::default(),
         };
@@ -191,7 +200,16 @@ impl Agent for Lnt {
             Phase::Reset => self.reset_step(&step)?,
             _ => self.forward_step(&step)?,
         };
+        self.update_q_quantile()?;
         Ok(self.cur.out.feedback(stats))
+    }
+
+    fn uses_privileged_irreversibility(&self) -> bool {
+        self.cfg.privileged_trap_penalty > 0.0
+    }
+
+    fn privileged_irreversible(&mut self, next_irreversible: bool) {
+        self.cur.next_irreversible = next_irreversible;
     }
 
     fn on_manual_reset(&mut self, _obs: &Observation, cause: &ResetCause) -> Result<(), Error> {

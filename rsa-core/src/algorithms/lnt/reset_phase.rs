@@ -16,9 +16,16 @@ impl Lnt {
         (-self.cfg.reset_reward_scale * (d / self.d_max).min(1.0), false)
     }
 
+    /// The privileged trap term of the reset reward: `-privileged_trap_penalty` when the next
+    /// state is irreversible (ground truth the trainer hands to LNT only).
+    pub fn privileged_trap_term(&self) -> f32 {
+        if self.cur.next_irreversible { -self.cfg.privileged_trap_penalty } else { 0.0 }
+    }
+
     /// One reset transition; ends the attempt at the start or at `T_reset`.
     pub(super) fn reset_step(&mut self, step: &StepRecord<'_>) -> Result<Stats, Error> {
         let (r, returned) = self.reset_reward(&step.next_obs.achieved_goal);
+        let r = r + self.privileged_trap_term();
         self.pi_r.record(&Transition {
             state: &step.obs.state,
             action: step.action,
