@@ -4,7 +4,7 @@ use rsa_core::testing::{check_estimator, check_explorer, check_feature_map, chec
 use rsa_core::{Explorer, ReachabilityEstimator, SuccessorFeatures};
 use rsa_models::linear::{
     FeatureMapConfig, IdentityConfig, LinearRndConfig, LinearSfConfig, LogisticSieConfig, LstdMemory,
-    PairConfig, PolynomialConfig, RandomFourierConfig, RbfGridConfig,
+    PolynomialConfig, RandomFourierConfig, RbfGridConfig,
 };
 
 #[test]
