@@ -74,6 +74,15 @@ fn two_algorithms_by_two_seeds_give_the_aggregate_shapes() {
     let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
     assert_eq!(md.lines().count(), 4, "header, rule and one row per algorithm:\n{md}");
     assert!(md.contains("| lnt | 2 | 600 |") && md.contains("| r3l | 2 | 600 |"), "{md}");
+    // Resets by cause (from events.jsonl) add up to the counted resets, per step and at the end.
+    for f in &s.finals {
+        let sum = f.irreversible_resets.0 + f.other_resets.0;
+        assert!((sum - f.manual_resets.0).abs() < 1e-9, "{}: {sum} vs {}", f.algorithm, f.manual_resets.0);
+    }
+    for r in &s.rows {
+        assert!((r.irreversible_resets_mean + r.other_resets_mean - r.resets_mean).abs() < 1e-9, "{r:?}");
+    }
+    assert!(md.contains("irreversible / own rule"), "{md}");
     // Re-aggregating without names discovers the same algorithms.
     assert_eq!(aggregate_dir(&out, &[]).unwrap(), s);
     let _ = std::fs::remove_dir_all(&out);

@@ -35,6 +35,9 @@ fn row(label: &str, m: &MetricsRow) -> SummaryRow {
         distance_mean: m.final_distance,
         distance_std: 0.0,
         aborts_mean: m.aborts as f64,
+        // A single run's curve: the causes are not drawn.
+        irreversible_resets_mean: f64::NAN,
+        other_resets_mean: f64::NAN,
     }
 }
 

@@ -6,11 +6,13 @@ use std::path::{Path, PathBuf};
 
 use rsa_core::trainer::{MetricsRow, RunDir};
 
+use super::{ResetCauses, causes_until, manual_resets};
 use crate::PluginError;
 
 /// CSV header of `summary.csv`.
 pub const SUMMARY_HEADER: &str = "algorithm,env_step,runs,success_mean,success_std,manual_resets_mean,\
-manual_resets_std,final_distance_mean,final_distance_std,aborts_mean";
+manual_resets_std,final_distance_mean,final_distance_std,aborts_mean,irreversible_resets_mean,\
+other_resets_mean";
 
 /// One `(algorithm, evaluation step)` of `summary.csv`. Standard deviations are the sample
 /// standard deviation over runs (0 for a single run).
@@ -36,6 +38,11 @@ pub struct SummaryRow {
     pub distance_std: f64,
     /// Mean cumulative aborts.
     pub aborts_mean: f64,
+    /// Mean cumulative manual resets for irreversible states (trap falls, drops), from
+    /// `events.jsonl`.
+    pub irreversible_resets_mean: f64,
+    /// Mean cumulative manual resets by an algorithm's own rule or after a blow-up.
+    pub other_resets_mean: f64,
 }
 
 /// Final values of one algorithm over its runs (the Markdown table's row).
@@ -53,6 +60,10 @@ pub struct AlgorithmSummary {
     pub mean_success: (f64, f64),
     /// Final cumulative manual resets: mean and std over runs.
     pub manual_resets: (f64, f64),
+    /// Of those, resets for irreversible states (trap falls, drops): mean and std over runs.
+    pub irreversible_resets: (f64, f64),
+    /// Of those, resets by the algorithm's own rule or after a physics blow-up: mean and std.
+    pub other_resets: (f64, f64),
     /// Mean wall time of a run, seconds.
     pub wall_time_s: f64,
 }
@@ -114,10 +125,12 @@ pub fn aggregate_dir(out: &Path, algorithms: &[String]) -> Result<CompareSummary
     let mut finals = vec![];
     for a in &algorithms {
         let mut runs: Vec<Vec<MetricsRow>> = vec![];
+        let mut resets: Vec<Vec<(u64, bool)>> = vec![];
         for d in run_dirs(out, a).unwrap_or_default() {
             let m = RunDir::read_metrics(&d).map_err(|e| PluginError::build("reading metrics", e))?;
             if !m.is_empty() {
                 runs.push(m);
+                resets.push(manual_resets(&d));
             }
         }
         let mut steps: Vec<u64> = runs.iter().flat_map(|r| r.iter().map(|m| m.env_step)).collect();
@@ -126,6 +139,15 @@ pub fn aggregate_dir(out: &Path, algorithms: &[String]) -> Result<CompareSummary
         for &s in &steps {
             let at: Vec<&MetricsRow> =
                 runs.iter().filter_map(|r| r.iter().find(|m| m.env_step == s)).collect();
+            let causes: Vec<ResetCauses> = runs
+                .iter()
+                .zip(&resets)
+                .filter(|(r, _)| r.iter().any(|m| m.env_step == s))
+                .map(|(_, c)| causes_until(c, s))
+                .collect();
+            let (irreversible_resets_mean, _) =
+                mean_std(&causes.iter().map(|c| c.irreversible as f64).collect::<Vec<_>>());
+            let (other_resets_mean, _) = mean_std(&causes.iter().map(|c| c.other as f64).collect::<Vec<_>>());
             let col = |f: fn(&MetricsRow) -> f64| at.iter().map(|m| f(m)).collect::<Vec<f64>>();
             let (success_mean, success_std) = mean_std(&col(|m| m.success_rate));
             let (resets_mean, resets_std) = mean_std(&col(|m| m.manual_resets as f64));
@@ -142,9 +164,16 @@ pub fn aggregate_dir(out: &Path, algorithms: &[String]) -> Result<CompareSummary
                 distance_mean,
                 distance_std,
                 aborts_mean,
+                irreversible_resets_mean,
+                other_resets_mean,
             });
         }
         let last: Vec<&MetricsRow> = runs.iter().filter_map(|r| r.last()).collect();
+        let final_causes: Vec<ResetCauses> = runs
+            .iter()
+            .zip(&resets)
+            .filter_map(|(r, c)| r.last().map(|m| causes_until(c, m.env_step)))
+            .collect();
         let per_run_mean: Vec<f64> =
             runs.iter().map(|r| r.iter().map(|m| m.success_rate).sum::<f64>() / r.len() as f64).collect();
         finals.push(AlgorithmSummary {
@@ -154,6 +183,10 @@ pub fn aggregate_dir(out: &Path, algorithms: &[String]) -> Result<CompareSummary
             final_success: mean_std(&last.iter().map(|m| m.success_rate).collect::<Vec<_>>()),
             mean_success: mean_std(&per_run_mean),
             manual_resets: mean_std(&last.iter().map(|m| m.manual_resets as f64).collect::<Vec<_>>()),
+            irreversible_resets: mean_std(
+                &final_causes.iter().map(|c| c.irreversible as f64).collect::<Vec<_>>(),
+            ),
+            other_resets: mean_std(&final_causes.iter().map(|c| c.other as f64).collect::<Vec<_>>()),
             wall_time_s: mean_std(&last.iter().map(|m| m.wall_time_s).collect::<Vec<_>>()).0,
         });
     }
@@ -167,7 +200,7 @@ impl CompareSummary {
         for r in &self.rows {
             let _ = writeln!(
                 s,
-                "{},{},{},{:.4},{:.4},{:.3},{:.3},{:.4},{:.4},{:.3}",
+                "{},{},{},{:.4},{:.4},{:.3},{:.3},{:.4},{:.4},{:.3},{:.3},{:.3}",
                 r.algorithm,
                 r.env_step,
                 r.runs,
@@ -177,7 +210,9 @@ impl CompareSummary {
                 r.resets_std,
                 r.distance_mean,
                 r.distance_std,
-                r.aborts_mean
+                r.aborts_mean,
+                r.irreversible_resets_mean,
+                r.other_resets_mean
             );
         }
         s
@@ -186,18 +221,19 @@ impl CompareSummary {
     /// The Markdown table of final values, one row per algorithm.
     pub fn to_markdown(&self) -> String {
         let mut s = String::from(
-            "| algorithm | runs | env steps | final success | mean success (all evals) | manual resets | wall time / run |\n\
-             |---|---:|---:|---:|---:|---:|---:|\n",
+            "| algorithm | runs | env steps | final success | mean success (all evals) | manual resets | \
+             irreversible / own rule | wall time / run |\n\
+             |---|---:|---:|---:|---:|---:|---:|---:|\n",
         );
         let pct = |(m, sd): (f64, f64)| format!("{:.1} ± {:.1} %", 100.0 * m, 100.0 * sd);
         for f in &self.finals {
             if f.runs == 0 {
-                let _ = writeln!(s, "| {} | 0 | - | - | - | - | - |", f.algorithm);
+                let _ = writeln!(s, "| {} | 0 | - | - | - | - | - | - |", f.algorithm);
                 continue;
             }
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {:.1} ± {:.1} | {:.0} s |",
+                "| {} | {} | {} | {} | {} | {:.1} ± {:.1} | {:.1} / {:.1} | {:.0} s |",
                 f.algorithm,
                 f.runs,
                 f.env_steps,
@@ -205,6 +241,8 @@ impl CompareSummary {
                 pct(f.mean_success),
                 f.manual_resets.0,
                 f.manual_resets.1,
+                f.irreversible_resets.0,
+                f.other_resets.0,
                 f.wall_time_s
             );
         }

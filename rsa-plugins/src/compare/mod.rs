@@ -3,8 +3,10 @@
 
 mod aggregate;
 mod compare_config;
+mod reset_causes;
 mod runner;
 
 pub use aggregate::{AlgorithmSummary, CompareSummary, SUMMARY_HEADER, SummaryRow, aggregate_dir};
 pub use compare_config::{CompareConfig, ComparePlan, CompareSection, PlannedRun};
+pub use reset_causes::{ResetCauses, causes_until, manual_resets};
 pub use runner::{RunOutcome, run_plan};
