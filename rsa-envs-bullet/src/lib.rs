@@ -26,9 +26,9 @@ pub use hand::{
     Actuator, Fingertip, Frame, GoalMode, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HAND_MANIPULATE,
     HAND_MANIPULATE_STATE_DIM, HAND_REACH, HAND_REACH_STATE_DIM, HandConfig, HandDrive, HandJoint,
     HandManipulate, HandManipulateConfig, HandManipulateFactory, HandModel, HandReach, HandReachConfig,
-    HandReachFactory, HandScene, LinkShape, MANIPULATE_INITIAL_POSE, Quat, REACH_INITIAL_POSE, SceneBox,
-    SceneSegment, Vec3, cube_goal, fingertips, link_frames, palm_face_lowest_z, palm_frame, perturbed_pose,
-    random_configuration, random_rotation, random_yaw,
+    HandReachFactory, HandScene, LinkShape, MANIPULATE_INITIAL_POSE, Quat, REACH_INITIAL_POSE, ReachGoals,
+    SceneBox, SceneSegment, Vec3, cube_goal, fingertips, link_frames, palm_face_lowest_z, palm_frame,
+    perturbed_pose, random_configuration, random_rotation, random_yaw,
 };
 
 pub use maze::{Cell, MazeLayout, MazeMap, MazeScene, Rect, Surfaces, add_static_maze, build_scene};

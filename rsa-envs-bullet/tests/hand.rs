@@ -255,3 +255,70 @@ fn opening_the_fingers_that_hold_the_cube_on_a_tilted_palm_drops_it() {
         assert!(env.is_irreversible(), "left the dropped state");
     }
 }
+
+/// HandReach's default goals are GR's `_sample_goal`: the thumb and one other finger meet near
+/// `palm + (0, -0.09, 0.05)` (each 5 mm short of the meeting point, so the two tips are at most
+/// 1 cm apart); the other three tips stay where the initial pose has them; 10 % of goals are the
+/// initial pose whole. The random-configuration goals of the first build stay an option.
+#[test]
+fn reach_goals_follow_gr_thumb_and_one_finger_meeting_above_the_palm() {
+    let f = reach();
+    let env = f.make_reach().expect("env");
+    let initial: Vec<f32> = env.nominal_start()[48..].to_vec();
+    let mut rng = rsa_core::stream(9, "gr-goals");
+    let (mut moved_fingers, mut whole_initial, mut far) = ([0usize; 4], 0, 0.0f32);
+    for _ in 0..2000 {
+        let g = env.sample_goal(&mut rng);
+        let moved: Vec<usize> =
+            (0..5).filter(|&k| g[3 * k..3 * k + 3] != initial[3 * k..3 * k + 3]).collect();
+        if moved.is_empty() {
+            whole_initial += 1;
+            continue;
+        }
+        assert_eq!(moved.len(), 2, "exactly two tips move: {moved:?}");
+        assert_eq!(moved[1], 4, "one of them is the thumb: {moved:?}");
+        moved_fingers[moved[0]] += 1;
+        let gap: f32 = (0..3).map(|k| (g[3 * moved[0] + k] - g[12 + k]).powi(2)).sum::<f32>().sqrt();
+        assert!(gap <= 0.0100 + 1e-5, "the two tips stop 5 mm short of one point: gap {gap}");
+        for &k in &moved {
+            let d: f32 = (0..3).map(|j| (g[3 * k + j] - initial[3 * k + j]).powi(2)).sum::<f32>().sqrt();
+            far = far.max(d);
+        }
+    }
+    assert!((140..=260).contains(&whole_initial), "{whole_initial} of 2000 goals are the initial pose");
+    assert!(moved_fingers.iter().all(|&n| n > 350), "the finger is drawn uniformly: {moved_fingers:?}");
+    eprintln!("GR goals: fingers {moved_fingers:?}, largest tip move {far:.3} m");
+    assert!(far < 0.2, "a moved tip travels {far} m: the meeting point is not near the hand");
+    let rc = HandReachConfig {
+        goals: rsa_envs_bullet::ReachGoals::RandomConfiguration,
+        ..HandReachConfig::default()
+    };
+    let f = HandReachFactory::new("hand-reach", rc).expect("factory");
+    let env = f.make_reach().expect("env");
+    let g = env.sample_goal(&mut rng);
+    let moved = (0..5).filter(|&k| g[3 * k..3 * k + 3] != initial[3 * k..3 * k + 3]).count();
+    assert!(moved == 5 || moved == 0, "random configurations move every tip ({moved})");
+}
+
+/// GR's meeting point lies where our hand can bring the thumb and a finger together: among
+/// random joint configurations some put both tips within 2 cm of it (a reachability check of the
+/// goal distribution on this hand, which is a rebuild of GR's, not a copy).
+#[test]
+fn gr_meeting_point_is_within_reach_of_thumb_and_index() {
+    let f = reach();
+    let env = f.make_reach().expect("env");
+    let initial: Vec<f64> = HandReachConfig::default().initial_pose.iter().map(|&v| f64::from(v)).collect();
+    let palm = rsa_envs_bullet::palm_frame(f.model(), upright(), &initial).pos;
+    let meeting = [palm[0], palm[1] - 0.09, palm[2] + 0.05];
+    let mut rng = rsa_core::stream(4, "reach-check");
+    let mut best = f64::INFINITY;
+    for _ in 0..20_000 {
+        let q = random_configuration(f.model(), &mut rng);
+        let t = fingertips(f.model(), upright(), &q);
+        let d = |k: usize| l2(&t[3 * k..3 * k + 3], &meeting);
+        best = best.min(d(0).max(d(4)));
+    }
+    drop(env);
+    eprintln!("closest thumb + index pair to GR's meeting point over 20k random configurations: {best:.4} m");
+    assert!(best < 0.02, "the thumb and index never get within {best} m of the meeting point");
+}

@@ -32,7 +32,7 @@ pub use manipulate_config::{HandManipulateConfig, MANIPULATE_INITIAL_POSE};
 pub use manipulate_env::HandManipulate;
 pub use manipulate_factory::{HAND_MANIPULATE_STATE_DIM, HandManipulateFactory};
 pub use palm::{palm_face_lowest_z, palm_frame};
-pub use reach_config::{HandReachConfig, REACH_INITIAL_POSE};
+pub use reach_config::{HandReachConfig, REACH_INITIAL_POSE, ReachGoals};
 pub use reach_env::HandReach;
 pub use reach_factory::{HAND_REACH_STATE_DIM, HandReachFactory};
 pub use rotation::{Quat, Vec3};

@@ -15,6 +15,20 @@ pub const REACH_INITIAL_POSE: [f32; HAND_JOINTS] = [
     0.004, 0.551, -0.015, -0.002, -0.789, // thumb
 ];
 
+/// HandReach's goal distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReachGoals {
+    /// GR's `_sample_goal` (gymnasium_robotics `shadow_dexterous_hand/reach.py`): the thumb and one
+    /// other finger drawn at random meet at `palm + meeting_offset` plus N(0, `meeting_noise`) per
+    /// axis, each tip 0.005 m short of the point along its approach from the initial pose; the other
+    /// three tips stay at the initial pose's; with `initial_goal_probability` all five do.
+    Gr,
+    /// The fingertips of a joint configuration drawn uniformly in the joint ranges (all five tips
+    /// anywhere: a much harder task under the same threshold; the first build's default).
+    RandomConfiguration,
+}
+
 /// Parameters of HandReach: move the five fingertips to 15 goal coordinates. Every field may be
 /// set from TOML; unknown keys are rejected.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -26,6 +40,13 @@ pub struct HandReachConfig {
     pub eps: f32,
     /// Probability that a goal is the initial pose's fingertips (default: 0.1, GR).
     pub initial_goal_probability: f32,
+    /// The goal distribution rho_g (default: `gr`, GR's `_sample_goal`; see [`ReachGoals`]).
+    pub goals: ReachGoals,
+    /// GR's meeting point of the thumb and the chosen finger, relative to the palm frame's origin,
+    /// in world axes, in metres (default: (0, -0.09, 0.05), GR).
+    pub meeting_offset: [f32; 3],
+    /// Standard deviation of the meeting point per axis in metres (default: 0.005, GR).
+    pub meeting_noise: f32,
     /// The nominal joint angles, WRJ1 .. THJ0 in radians (default: GR's initial pose).
     pub initial_pose: [f32; HAND_JOINTS],
     /// rho_0: each joint of the nominal pose perturbed uniformly by up to this many radians, clipped
@@ -42,6 +63,9 @@ impl Default for HandReachConfig {
             hand: HandConfig::default(),
             eps: 0.01,
             initial_goal_probability: 0.1,
+            goals: ReachGoals::Gr,
+            meeting_offset: [0.0, -0.09, 0.05],
+            meeting_noise: 0.005,
             initial_pose: REACH_INITIAL_POSE,
             initial_noise: 0.1,
             min_episode_separation: 0.02,
@@ -62,6 +86,12 @@ impl HandReachConfig {
                 self.initial_goal_probability,
                 "must be a probability in [0, 1]".into(),
             ));
+        }
+        if let Some(v) = self.meeting_offset.iter().find(|v| !(v.is_finite() && v.abs() <= 1.0)) {
+            return Err(field_err("meeting_offset", v, "3 finite numbers within 1 m of the palm".into()));
+        }
+        if !(self.meeting_noise.is_finite() && (0.0..=0.1).contains(&self.meeting_noise)) {
+            return Err(field_err("meeting_noise", self.meeting_noise, "must be in [0, 0.1] m".into()));
         }
         if !(self.initial_noise.is_finite() && (0.0..=1.0).contains(&self.initial_noise)) {
             return Err(field_err("initial_noise", self.initial_noise, "must be in [0, 1] rad".into()));

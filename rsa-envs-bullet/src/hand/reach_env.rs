@@ -2,12 +2,17 @@
 
 use super::hand_sim::HandSim;
 use super::kinematics::fingertips;
+use super::palm::palm_frame;
+use super::reach_config::ReachGoals;
 use super::reach_factory::ReachShared;
 use super::{HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandScene, perturbed_pose, random_configuration};
 use crate::blow_up::BlowUp;
 use rand::RngExt;
 use rsa_core::{Env, EnvError, EnvSpec, Rng};
 use std::sync::Arc;
+
+/// GR: each of the two meeting tips stops 0.005 m short of the meeting point, so they do not overlap.
+const GR_TIP_SHORTFALL: f32 = 0.005;
 
 /// A HandReach instance: state `[q (24), qdot (24), fingertips (15)]`, achieved goal = the 15
 /// fingertip coordinates, action = 20 absolute joint targets in `[-1, 1]` (finite values outside
@@ -179,12 +184,38 @@ impl Env for HandReach {
     /// probability `initial_goal_probability` (GR).
     fn sample_goal(&self, rng: &mut Rng) -> Vec<f32> {
         let c = &self.shared.cfg;
-        let q: Vec<f64> = if rng.random::<f32>() < c.initial_goal_probability {
-            c.initial_pose.iter().map(|&v| f64::from(v)).collect()
-        } else {
-            random_configuration(&self.shared.model, rng).to_vec()
+        let initial: Vec<f64> = c.initial_pose.iter().map(|&v| f64::from(v)).collect();
+        let tips = |q: &[f64]| -> Vec<f32> {
+            fingertips(&self.shared.model, self.shared.base, q).iter().map(|&v| v as f32).collect()
         };
-        fingertips(&self.shared.model, self.shared.base, &q).iter().map(|&v| v as f32).collect()
+        match c.goals {
+            ReachGoals::RandomConfiguration => {
+                if rng.random::<f32>() < c.initial_goal_probability {
+                    tips(&initial)
+                } else {
+                    tips(&random_configuration(&self.shared.model, rng))
+                }
+            }
+            ReachGoals::Gr => {
+                // GR draws the finger, the meeting point and then the all-initial coin, in that order.
+                let mut goal = tips(&initial);
+                let thumb = HAND_FINGERTIPS - 1; // ff, mf, rf, lf, th
+                let finger = rng.random_range(0..thumb);
+                let palm = palm_frame(&self.shared.model, self.shared.base, &initial).pos;
+                let meeting: [f32; 3] = std::array::from_fn(|k| {
+                    palm[k] as f32 + c.meeting_offset[k] + c.meeting_noise * rsa_core::normal(rng)
+                });
+                for idx in [thumb, finger] {
+                    let tip = &mut goal[3 * idx..3 * idx + 3];
+                    let dir: [f32; 3] = std::array::from_fn(|k| meeting[k] - tip[k]);
+                    let norm = dir.iter().map(|d| d * d).sum::<f32>().sqrt().max(1e-9);
+                    for k in 0..3 {
+                        tip[k] = meeting[k] - GR_TIP_SHORTFALL * dir[k] / norm;
+                    }
+                }
+                if rng.random::<f32>() < c.initial_goal_probability { tips(&initial) } else { goal }
+            }
+        }
     }
 
     fn nominal_start(&self) -> Vec<f32> {
