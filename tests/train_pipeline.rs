@@ -213,3 +213,33 @@ fn only_lnt_asks_for_privileged_irreversibility() {
         "penalty 0: no privilege"
     );
 }
+
+/// The episodic oracle resets by the clock every `horizon` steps, counted apart from manual resets
+/// (which still happen, counted, when it falls into a trap).
+#[test]
+fn the_episodic_oracle_resets_every_horizon_steps_and_counts_them_apart() {
+    let reg = Registry::with_builtins();
+    let (head, rest) = TOY_RSA.split_once("[algorithm]").unwrap();
+    let (_, tail) = rest.split_once("[forward_policy]").unwrap();
+    let text = format!("{head}[algorithm]\nkind = \"episodic\"\nhorizon = 20\n[forward_policy]{tail}");
+    let cfg = ExperimentConfig::load(&text, &["train.checkpoint_every=0".into()], &reg).unwrap();
+    let room = PointRoom::new(PointRoomConfig::with_corner_trap()).unwrap();
+    let resets = Arc::new(AtomicU64::new(0));
+    let env = CountingEnv { inner: room.clone(), resets: resets.clone() };
+    let task = TaskInfo::from_env(&room, 256, &mut stream(0, "pool"));
+    let agent = reg.build_agent(&cfg, &task).unwrap();
+    assert_eq!(agent.name(), "episodic");
+    let sup = Supervisor::new(cfg.supervisor.clone(), stream(0, "supervisor"));
+    let evaluator = Evaluator::new(Box::new(room), &cfg.eval);
+    let mut trainer = Trainer::new(cfg.train.clone(), Box::new(env), agent, sup, evaluator, None);
+    let summary = trainer.run(&mut ()).unwrap();
+    // 1200 steps: an episode of 20 ends at 20, 40, ..., unless a trap fall reset it earlier.
+    assert!(summary.episode_resets >= 1200 / 20 - summary.manual_resets - 1, "{summary:?}");
+    assert!(summary.episode_resets <= 1200 / 20, "{summary:?}");
+    assert!(
+        summary.resets_by_cause.iter().all(|(c, _)| c == "irreversible"),
+        "{:?}",
+        summary.resets_by_cause
+    );
+    assert_eq!(resets.load(Ordering::Relaxed), summary.manual_resets + summary.episode_resets + 1);
+}

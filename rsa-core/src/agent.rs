@@ -26,6 +26,9 @@ pub enum ResetCause {
     PhysicsBlowUp,
     /// The algorithm's own rule asked for it (e.g. LNT: reset policy failed N times).
     AlgorithmRule(String),
+    /// An episodic algorithm's episode ended (EARL's oracle, `episodic`): a reset by the clock,
+    /// the protocol of ordinary episodic RL, counted apart from manual resets.
+    EpisodeEnd,
     /// The start of the run.
     Initial,
 }
@@ -87,6 +90,9 @@ pub struct Feedback {
     pub phase_ended: bool,
     /// The algorithm's own manual-reset rule fired (the supervisor performs and counts it).
     pub request_reset: Option<String>,
+    /// An episodic algorithm's episode ended: the supervisor resets the env to rho_0 and counts it
+    /// as an episode reset, not as a manual reset.
+    pub episode_reset: bool,
     /// Events to log.
     pub events: Vec<AgentEvent>,
     /// Update statistics of this step (may be empty).

@@ -177,6 +177,9 @@ fn print_summary(s: &Summary) -> Result<(), CliError> {
     let causes: Vec<String> = s.resets_by_cause.iter().map(|(c, n)| format!("{c}: {n}")).collect();
     let causes = if causes.is_empty() { String::new() } else { format!(" ({})", causes.join(", ")) };
     outln!("manual resets    {}{causes}", s.manual_resets);
+    if s.episode_resets > 0 {
+        outln!("episode resets   {} (the episodic protocol's clock; not manual resets)", s.episode_resets);
+    }
     outln!(
         "wall time        {:.1} s ({:.0} env steps/s)",
         s.wall_time_s,

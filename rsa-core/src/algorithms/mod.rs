@@ -1,5 +1,6 @@
 //! Reset-free algorithms built from the core traits, and the parts they share.
 
+mod episodic;
 mod goal_policy;
 pub mod lnt;
 mod outbox;
@@ -7,5 +8,6 @@ pub mod r3l;
 mod random_goals;
 pub mod rsa;
 
+pub use episodic::{Episodic, EpisodicConfig};
 pub use goal_policy::{GoalPolicy, GoalPolicyConfig};
 pub use random_goals::{RandomGoals, RandomGoalsConfig};

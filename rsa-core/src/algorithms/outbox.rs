@@ -57,6 +57,7 @@ impl Outbox {
         Feedback {
             phase_ended: std::mem::take(&mut self.phase_ended),
             request_reset: self.request_reset.take(),
+            episode_reset: false,
             events: std::mem::take(&mut self.events),
             stats,
         }

@@ -32,6 +32,8 @@ pub struct Summary {
     pub manual_resets: u64,
     /// Manual resets per cause.
     pub resets_by_cause: Vec<(String, u64)>,
+    /// Resets by an episodic algorithm's clock (`episodic`), not manual resets.
+    pub episode_resets: u64,
     /// Wall time in seconds.
     pub wall_time_s: f64,
     /// Run directory, if any.

@@ -26,17 +26,25 @@ pub struct Supervisor {
     irreversible_for: u64,
     manual_resets: u64,
     by_cause: Vec<(String, u64)>,
+    /// Resets by an episodic algorithm's clock ([`ResetCause::EpisodeEnd`]), not manual resets.
+    #[serde(default)]
+    episode_resets: u64,
 }
 
 impl Supervisor {
     /// A supervisor drawing reset states from `rng`.
     pub fn new(cfg: SupervisorConfig, rng: Rng) -> Self {
-        Self { cfg, rng, irreversible_for: 0, manual_resets: 0, by_cause: vec![] }
+        Self { cfg, rng, irreversible_for: 0, manual_resets: 0, by_cause: vec![], episode_resets: 0 }
     }
 
     /// Manual resets performed so far (the initial placement is not counted).
     pub fn manual_resets(&self) -> u64 {
         self.manual_resets
+    }
+
+    /// Resets at the end of an episodic algorithm's episodes (not counted as manual resets).
+    pub fn episode_resets(&self) -> u64 {
+        self.episode_resets
     }
 
     /// Counts per cause, e.g. `[("irreversible", 3)]`.
@@ -60,7 +68,9 @@ impl Supervisor {
     pub fn manual_reset(&mut self, env: &mut dyn Env, cause: &ResetCause) -> Result<(), EnvError> {
         env.manual_reset(&mut self.rng)?;
         self.irreversible_for = 0;
-        if *cause != ResetCause::Initial {
+        if *cause == ResetCause::EpisodeEnd {
+            self.episode_resets += 1;
+        } else if *cause != ResetCause::Initial {
             self.manual_resets += 1;
             let key = cause_key(cause);
             match self.by_cause.iter_mut().find(|(k, _)| *k == key) {
@@ -79,5 +89,6 @@ pub fn cause_key(cause: &ResetCause) -> String {
         ResetCause::PhysicsBlowUp => "physics_blow_up".into(),
         ResetCause::AlgorithmRule(r) => format!("rule:{r}"),
         ResetCause::Initial => "initial".into(),
+        ResetCause::EpisodeEnd => "episode_end".into(),
     }
 }

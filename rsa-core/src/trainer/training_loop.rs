@@ -188,7 +188,7 @@ impl Trainer {
     fn manual_reset(&mut self, cause: ResetCause) -> Result<(), Error> {
         let before = self.env.observe().state;
         self.supervisor.manual_reset(self.env.as_mut(), &cause)?;
-        if cause != ResetCause::Initial {
+        if cause != ResetCause::Initial && cause != ResetCause::EpisodeEnd {
             let total = self.supervisor.manual_resets();
             self.log(EventKind::Loop(LoopEvent::ManualReset {
                 cause: cause_key(&cause),
@@ -271,6 +271,9 @@ impl Trainer {
                 self.manual_reset(ResetCause::AlgorithmRule(rule))?;
             } else if self.supervisor.needs_reset(self.env.as_ref(), fb.phase_ended) {
                 self.manual_reset(ResetCause::Irreversible)?;
+            } else if fb.episode_reset {
+                // The episodic oracle's clock: not a manual reset, and not logged as one.
+                self.manual_reset(ResetCause::EpisodeEnd)?;
             }
             let t = self.state.env_step;
             if t.is_multiple_of(200) {
@@ -315,6 +318,7 @@ impl Trainer {
             final_success_rate: self.state.last_success.unwrap_or(0.0),
             manual_resets: self.supervisor.manual_resets(),
             resets_by_cause: self.supervisor.by_cause().to_vec(),
+            episode_resets: self.supervisor.episode_resets(),
             wall_time_s: wall0 + started.elapsed().as_secs_f64(),
             run_dir: self.run_dir.as_ref().map(|r| r.path().display().to_string()),
             interrupted,

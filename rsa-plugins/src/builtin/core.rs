@@ -1,7 +1,7 @@
 //! Built-ins of rsa-core: the toy room task, the uniform policy, the count explorer and the
 //! reset-free algorithms.
 
-use rsa_core::algorithms::{RandomGoals, RandomGoalsConfig};
+use rsa_core::algorithms::{Episodic, EpisodicConfig, RandomGoals, RandomGoalsConfig};
 use rsa_core::builtin::{CountExplorerConfig, UniformPolicyConfig};
 use rsa_core::testing::{PointRoomConfig, PointRoomFactory};
 use rsa_core::{EnvFactory, stream};
@@ -15,6 +15,15 @@ impl PluginConfig for PointRoomConfig {
 }
 impl PluginConfig for UniformPolicyConfig {}
 impl PluginConfig for CountExplorerConfig {}
+impl PluginConfig for EpisodicConfig {
+    fn validate(&self, section: &str) -> Result<(), PluginError> {
+        if self.horizon == 0 {
+            return Err(PluginError::invalid(format!("{section}.horizon"), 0, "a positive integer"));
+        }
+        self.policy.validate(&format!("{section}.policy")).map_err(|e| PluginError::build(section, e))
+    }
+}
+
 impl PluginConfig for RandomGoalsConfig {
     fn validate(&self, section: &str) -> Result<(), PluginError> {
         if self.horizon == 0 {
@@ -48,6 +57,16 @@ pub(super) fn register(r: &mut Registry) -> Result<(), PluginError> {
             Ok(Box::new(
                 c.init(ctx.task.spec.state_dim).map_err(|e| PluginError::build("explorer count", e))?,
             ))
+        },
+    )?;
+    r.add_algorithm::<EpisodicConfig>(
+        "episodic",
+        "EARL's oracle: one goal-conditioned policy, a reset to rho_0 every `horizon` steps (counted apart)",
+        |c, ctx| {
+            let learner = ctx.learner("forward_policy", "algorithm episodic")?;
+            let agent = Episodic::new(c, ctx.task.clone(), learner, ctx.seed)
+                .map_err(|e| PluginError::build("algorithm episodic", e))?;
+            Ok(Box::new(agent))
         },
     )?;
     r.add_algorithm::<RandomGoalsConfig>(
