@@ -171,29 +171,42 @@ fn forward_phase_aborts_when_psi_falls_below_lambda3() {
 
 #[test]
 fn after_a_failure_the_next_goal_is_the_final_achieved_goal() {
-    let cfg =
-        RsaConfig { sf_warmup: u64::MAX, t_forward: 5, lambda1: 0.0, lambda2: 1.0, ..RsaConfig::default() };
-    let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
-    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
-    let mut seen = 0;
-    let mut unit = [0.0; 2];
-    for i in 0..500 {
-        let obs = env.observe();
-        agent.act(&obs, &mut unit).unwrap();
-        env.step(&unit).unwrap();
-        let next = env.observe();
-        let k = agent.iteration();
-        agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
-        if agent.iteration() > k && matches!(agent.cur.last, Some(Outcome::Failed { .. })) {
-            assert_eq!(agent.goal(), &next.achieved_goal[..], "next goal is not m(s_T)");
-            seen += 1;
+    // Both RSA and RSA w/o SIE reuse the final state (the paper: both variants do).
+    for use_sie in [true, false] {
+        let cfg = RsaConfig {
+            sf_warmup: u64::MAX,
+            t_forward: 5,
+            lambda1: 0.0,
+            lambda2: 1.0,
+            use_sie,
+            ..RsaConfig::default()
+        };
+        let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+        agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+        let mut seen = 0;
+        let mut unit = [0.0; 2];
+        for i in 0..500 {
+            let obs = env.observe();
+            agent.act(&obs, &mut unit).unwrap();
+            env.step(&unit).unwrap();
+            let next = env.observe();
+            let k = agent.iteration();
+            agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
+            if agent.iteration() > k && matches!(agent.cur.last, Some(Outcome::Failed { .. })) {
+                assert_eq!(
+                    agent.goal(),
+                    &next.achieved_goal[..],
+                    "use_sie {use_sie}: next goal is not m(s_T)"
+                );
+                seen += 1;
+            }
+            if env.is_irreversible() {
+                env.manual_reset(&mut stream(i, "r")).unwrap();
+                agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
+            }
         }
-        if env.is_irreversible() {
-            env.manual_reset(&mut stream(i, "r")).unwrap();
-            agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
-        }
+        assert!(seen > 5, "use_sie {use_sie}: too few failures observed: {seen}");
     }
-    assert!(seen > 5, "too few failures observed: {seen}");
 }
 
 #[test]
@@ -300,32 +313,6 @@ fn an_endpoint_the_supervisor_had_to_reset_is_never_a_goal() {
         let held = agent.candidates().goals().chunks_exact(2).filter(|g| trap.contains(g[0], g[1])).count();
         assert_eq!(held, 0, "use_sie {use_sie}: {held} trap positions in G");
     }
-}
-
-#[test]
-fn without_sie_the_next_goal_after_a_failure_is_still_the_final_achieved_goal() {
-    let cfg = RsaConfig { sf_warmup: u64::MAX, t_forward: 5, use_sie: false, ..RsaConfig::default() };
-    let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
-    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
-    let mut seen = 0;
-    let mut unit = [0.0; 2];
-    for i in 0..500 {
-        let obs = env.observe();
-        agent.act(&obs, &mut unit).unwrap();
-        env.step(&unit).unwrap();
-        let next = env.observe();
-        let k = agent.iteration();
-        agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
-        if agent.iteration() > k && matches!(agent.cur.last, Some(Outcome::Failed { .. })) {
-            assert_eq!(agent.goal(), &next.achieved_goal[..], "next goal is not m(s_T)");
-            seen += 1;
-        }
-        if env.is_irreversible() {
-            env.manual_reset(&mut stream(i, "r")).unwrap();
-            agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
-        }
-    }
-    assert!(seen > 5, "too few failures observed: {seen}");
 }
 
 #[test]
