@@ -5,11 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{GoalPolicy, GoalPolicyConfig};
-use crate::{
-    ActMode, Agent, Error, Feedback, GoalReward, Learner, Observation, Phase, ResetCause, Rng, StepRecord,
-    TaskInfo, from_bytes, to_bytes,
-};
+use super::GoalPolicyConfig;
+use super::goal_chaser::GoalChaser;
+use crate::{Agent, Error, Feedback, Learner, Observation, Phase, ResetCause, StepRecord, TaskInfo};
 
 /// Configuration of [`Episodic`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,22 +29,7 @@ impl Default for EpisodicConfig {
 /// See the module docs.
 pub struct Episodic {
     cfg: EpisodicConfig,
-    task: TaskInfo,
-    policy: GoalPolicy,
-    rng: Rng,
-    goal: Vec<f32>,
-    t: u64,
-    k: u64,
-}
-
-#[derive(Serialize, Deserialize)]
-struct State {
-    #[serde(with = "crate::checkpoint::bytes_b64")]
-    policy: Vec<u8>,
-    rng: Rng,
-    goal: Vec<f32>,
-    t: u64,
-    k: u64,
+    chaser: GoalChaser,
 }
 
 impl Episodic {
@@ -65,16 +48,13 @@ impl Episodic {
                 allowed: "a positive integer (env steps per episode)".into(),
             });
         }
-        let reward = GoalReward::sparse(task.spec.success.clone());
-        let policy =
-            GoalPolicy::new(cfg.policy.clone(), learner, reward, crate::stream(seed, "episodic/policy"));
-        let goal = vec![0.0; task.spec.goal_dim];
-        Ok(Self { cfg, task, policy, rng: crate::stream(seed, "episodic"), goal, t: 0, k: 0 })
+        let (policy_rng, rng) = (crate::stream(seed, "episodic/policy"), crate::stream(seed, "episodic"));
+        Ok(Self { chaser: GoalChaser::new(cfg.policy.clone(), task, learner, policy_rng, rng), cfg })
     }
 
     /// Episodes begun.
     pub fn episodes(&self) -> u64 {
-        self.k
+        self.chaser.k
     }
 }
 
@@ -86,15 +66,16 @@ impl Agent for Episodic {
         Phase::Forward
     }
     fn act(&mut self, obs: &Observation, action: &mut [f32]) -> Result<(), Error> {
-        self.policy.act(&obs.state, &self.goal, ActMode::Explore, action);
+        self.chaser.act(obs, action);
         Ok(())
     }
     fn observe(&mut self, s: StepRecord<'_>) -> Result<Feedback, Error> {
         let mut fb = Feedback::default();
-        let (stats, _reached) = self.policy.learn_goal_step(&s, &self.goal)?;
+        let c = &mut self.chaser;
+        let (stats, _reached) = c.policy.learn_goal_step(&s, &c.goal)?;
         fb.stats = stats;
-        self.t += 1;
-        if self.t >= self.cfg.horizon {
+        c.t += 1;
+        if c.t >= self.cfg.horizon {
             fb.phase_ended = true;
             fb.episode_reset = true;
         }
@@ -103,29 +84,18 @@ impl Agent for Episodic {
     /// Every reset (the episode clock's, the initial one, or a manual one after a trap) starts a
     /// new episode with a new goal from rho_g.
     fn on_manual_reset(&mut self, _obs: &Observation, _cause: &ResetCause) -> Result<(), Error> {
-        self.policy.end_rollout();
-        self.goal = self.task.sample_goal(&mut self.rng).to_vec();
-        self.t = 0;
-        self.k += 1;
+        self.chaser.policy.end_rollout();
+        self.chaser.new_goal("episode");
         Ok(())
     }
     fn act_greedy(&mut self, state: &[f32], goal: &[f32], action: &mut [f32]) -> Result<(), Error> {
-        self.policy.act(state, goal, ActMode::Greedy, action);
+        self.chaser.act_greedy(state, goal, action);
         Ok(())
     }
     fn save_state(&self) -> Result<Vec<u8>, Error> {
-        Ok(to_bytes(&State {
-            policy: self.policy.save_state()?,
-            rng: self.rng.clone(),
-            goal: self.goal.clone(),
-            t: self.t,
-            k: self.k,
-        })?)
+        self.chaser.save_state()
     }
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), Error> {
-        let s: State = from_bytes(bytes)?;
-        self.policy.load_state(&s.policy)?;
-        (self.rng, self.goal, self.t, self.k) = (s.rng, s.goal, s.t, s.k);
-        Ok(())
+        self.chaser.load_state(bytes)
     }
 }

@@ -1,6 +1,7 @@
 //! Reset-free algorithms built from the core traits, and the parts they share.
 
 mod episodic;
+mod goal_chaser;
 mod goal_policy;
 pub mod lnt;
 mod outbox;

@@ -4,11 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{GoalPolicy, GoalPolicyConfig};
-use crate::{
-    ActMode, Agent, AgentEvent, Error, Feedback, GoalReward, Learner, Observation, Phase, ResetCause, Rng,
-    StepRecord, TaskInfo, from_bytes, to_bytes,
-};
+use super::GoalPolicyConfig;
+use super::goal_chaser::GoalChaser;
+use crate::{Agent, Error, Feedback, Learner, Observation, Phase, ResetCause, Rng, StepRecord, TaskInfo};
 
 /// Configuration of [`RandomGoals`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -29,22 +27,7 @@ impl Default for RandomGoalsConfig {
 /// See the module docs.
 pub struct RandomGoals {
     cfg: RandomGoalsConfig,
-    task: TaskInfo,
-    policy: GoalPolicy,
-    rng: Rng,
-    goal: Vec<f32>,
-    t: u64,
-    k: u64,
-}
-
-#[derive(Serialize, Deserialize)]
-struct State {
-    #[serde(with = "crate::checkpoint::bytes_b64")]
-    policy: Vec<u8>,
-    rng: Rng,
-    goal: Vec<f32>,
-    t: u64,
-    k: u64,
+    chaser: GoalChaser,
 }
 
 impl RandomGoals {
@@ -63,25 +46,9 @@ impl RandomGoals {
                 allowed: "a positive integer".into(),
             });
         }
-        let policy = GoalPolicy::new(
-            cfg.policy.clone(),
-            learner,
-            GoalReward::sparse(task.spec.success.clone()),
-            crate::stream(rand_u64(&mut rng), "policy"),
-        );
-        Ok(Self { goal: vec![0.0; task.spec.goal_dim], cfg, task, policy, rng, t: 0, k: 0 })
-    }
-
-    fn new_goal(&mut self, fb: &mut Feedback) {
-        self.goal = self.task.sample_goal(&mut self.rng).to_vec();
-        self.k += 1;
-        self.t = 0;
-        fb.events.push(AgentEvent::GoalSelected {
-            iteration: self.k,
-            goal: self.goal.clone(),
-            score: None,
-            how: "random".into(),
-        });
+        let policy_rng = crate::stream(rand_u64(&mut rng), "policy");
+        let chaser = GoalChaser::new(cfg.policy.clone(), task, learner, policy_rng, rng);
+        Ok(Self { cfg, chaser })
     }
 }
 
@@ -98,44 +65,35 @@ impl Agent for RandomGoals {
         Phase::Forward
     }
     fn act(&mut self, obs: &Observation, action: &mut [f32]) -> Result<(), Error> {
-        self.policy.act(&obs.state, &self.goal, ActMode::Explore, action);
+        self.chaser.act(obs, action);
         Ok(())
     }
     fn observe(&mut self, s: StepRecord<'_>) -> Result<Feedback, Error> {
         let mut fb = Feedback::default();
-        let (stats, reached) = self.policy.learn_goal_step(&s, &self.goal)?;
+        let c = &mut self.chaser;
+        let (stats, reached) = c.policy.learn_goal_step(&s, &c.goal)?;
         fb.stats = stats;
-        self.t += 1;
-        if reached || self.t >= self.cfg.horizon {
-            self.policy.end_rollout();
+        c.t += 1;
+        if reached || c.t >= self.cfg.horizon {
+            c.policy.end_rollout();
             fb.phase_ended = true;
-            self.new_goal(&mut fb);
+            fb.events.push(c.new_goal("random"));
         }
         Ok(fb)
     }
     fn on_manual_reset(&mut self, _obs: &Observation, _cause: &ResetCause) -> Result<(), Error> {
-        self.policy.end_rollout();
-        let mut fb = Feedback::default();
-        self.new_goal(&mut fb);
+        self.chaser.policy.end_rollout();
+        self.chaser.new_goal("random");
         Ok(())
     }
     fn act_greedy(&mut self, state: &[f32], goal: &[f32], action: &mut [f32]) -> Result<(), Error> {
-        self.policy.act(state, goal, ActMode::Greedy, action);
+        self.chaser.act_greedy(state, goal, action);
         Ok(())
     }
     fn save_state(&self) -> Result<Vec<u8>, Error> {
-        Ok(to_bytes(&State {
-            policy: self.policy.save_state()?,
-            rng: self.rng.clone(),
-            goal: self.goal.clone(),
-            t: self.t,
-            k: self.k,
-        })?)
+        self.chaser.save_state()
     }
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), Error> {
-        let s: State = from_bytes(bytes)?;
-        self.policy.load_state(&s.policy)?;
-        (self.rng, self.goal, self.t, self.k) = (s.rng, s.goal, s.t, s.k);
-        Ok(())
+        self.chaser.load_state(bytes)
     }
 }

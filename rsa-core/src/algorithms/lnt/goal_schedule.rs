@@ -148,7 +148,6 @@ impl GoalSource {
         for g in self.pending.chunks_exact(d) {
             self.reservoir.offer(g, rng);
         }
-        self.reservoir.confirm_last();
         self.pending.clear();
     }
 

@@ -16,6 +16,10 @@ pub struct Candidates {
     /// How to take back the most recent offer (see [`Candidates::retract_last`]).
     #[serde(default)]
     undo: Option<Undo>,
+    /// The goal the most recent offer replaced ([`Undo::Replaced`]); a reused buffer, so that an
+    /// offer never allocates.
+    #[serde(default)]
+    replaced: Vec<f32>,
 }
 
 /// What the most recent [`Candidates::offer`] changed.
@@ -23,8 +27,8 @@ pub struct Candidates {
 enum Undo {
     /// The goal was appended.
     Appended,
-    /// The goal replaced slot `slot`, which held `previous`.
-    Replaced { slot: usize, previous: Vec<f32> },
+    /// The goal replaced slot `slot`, whose old goal is in `Candidates::replaced`.
+    Replaced { slot: usize },
     /// The reservoir kept its goals (the offer only counted).
     Counted,
 }
@@ -32,7 +36,14 @@ enum Undo {
 impl Candidates {
     /// An empty reservoir of `capacity` goals of length `dim`.
     pub fn new(dim: usize, capacity: usize) -> Self {
-        Self { dim, capacity, goals: Vec::with_capacity(dim * capacity), seen: 0, undo: None }
+        Self {
+            dim,
+            capacity,
+            goals: Vec::with_capacity(dim * capacity),
+            seen: 0,
+            undo: None,
+            replaced: vec![],
+        }
     }
 
     /// Goals held.
@@ -56,8 +67,10 @@ impl Candidates {
             if (j as usize) < self.capacity {
                 let j = j as usize;
                 let row = &mut self.goals[j * self.dim..(j + 1) * self.dim];
-                self.undo = Some(Undo::Replaced { slot: j, previous: row.to_vec() });
+                self.replaced.clear();
+                self.replaced.extend_from_slice(row);
                 row.copy_from_slice(goal);
+                self.undo = Some(Undo::Replaced { slot: j });
             } else {
                 self.undo = Some(Undo::Counted);
             }
@@ -72,8 +85,8 @@ impl Candidates {
         self.seen -= 1;
         match undo {
             Undo::Appended => self.goals.truncate(self.goals.len() - self.dim),
-            Undo::Replaced { slot, previous } => {
-                self.goals[slot * self.dim..(slot + 1) * self.dim].copy_from_slice(&previous)
+            Undo::Replaced { slot } => {
+                self.goals[slot * self.dim..(slot + 1) * self.dim].copy_from_slice(&self.replaced)
             }
             Undo::Counted => {}
         }
