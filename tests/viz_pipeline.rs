@@ -82,11 +82,14 @@ fn viz_draws_every_checkpoint_with_i_in_unit_range_and_not_constant() {
     let out_dir = tempdir("out");
     let opts = VizOptions { out: Some(out_dir.clone()), ..VizOptions::default() };
     let out = viz_run(run(), &reg, &opts).expect("viz");
-    assert_eq!(out.png, out_dir.join("viz.png"));
+    let png = out.maps.clone().expect("RSA has maps");
+    assert_eq!(png, out_dir.join("viz.png"));
     assert_eq!(out.checkpoints.iter().map(|c| c.env_step).collect::<Vec<_>>(), vec![300, 600]);
     let layout = maze_of(&load_run_config(run(), &reg).expect("config"), &reg).expect("maze");
-    assert_eq!(png_size(&out.png), viz_figure_size(&layout, 2, 4).expect("size"));
-    assert_eq!(png_size(&out.png), (2 * 420, 4 * 340), "7 x 5 m panels at 60 px/m plus titles");
+    assert_eq!(png_size(&png), viz_figure_size(&layout, 2, 4).expect("size"));
+    assert_eq!(png_size(&png), (2 * 420, 4 * 340), "7 x 5 m panels at 60 px/m plus titles");
+    assert_eq!(out.phase_ends, out_dir.join("phase_ends.png"));
+    assert_eq!(png_size(&out.phase_ends), (4 * 420, 300 + 58), "one panel per quarter of the run");
     let g = &out.grid;
     assert_eq!((g.cols, g.rows), (50, 30), "0.1 m cells over the 5 x 3 m interior");
     assert_eq!(g.centres.len(), 50 * 10 + 10 * 10 + 50 * 10, "the I's free area: two rows and the stem");
@@ -118,17 +121,20 @@ fn viz_of_fewer_columns_keeps_the_last_checkpoint() {
     let opts = VizOptions { out: Some(tempdir("one")), max_checkpoints: 1, ..VizOptions::default() };
     let out = viz_run(run(), &reg, &opts).expect("viz");
     assert_eq!(out.checkpoints.iter().map(|c| c.env_step).collect::<Vec<_>>(), vec![600]);
-    assert_eq!(png_size(&out.png), (420, 4 * 340));
+    assert_eq!(png_size(&out.maps.expect("maps")), (420, 4 * 340));
 }
 
 #[test]
-fn viz_refuses_a_run_without_checkpoints_or_without_a_maze() {
+fn viz_without_checkpoints_draws_phase_ends_only_and_refuses_a_run_without_a_maze() {
     let reg = Registry::with_builtins();
     let dir = tempdir("nockpt");
     std::fs::create_dir_all(dir.join("checkpoints")).expect("dir");
-    std::fs::copy(run().join("config.toml"), dir.join("config.toml")).expect("copy");
-    let err = viz_run(&dir, &reg, &VizOptions::default()).expect_err("no checkpoints");
-    assert!(matches!(err, VizError::Unsupported(ref m) if m.contains("checkpoint_every")), "{err}");
+    for f in ["config.toml", "events.jsonl"] {
+        std::fs::copy(run().join(f), dir.join(f)).expect("copy");
+    }
+    let out = viz_run(&dir, &reg, &VizOptions::default()).expect("phase ends without checkpoints");
+    assert!(matches!(out.maps, Err(ref m) if m.contains("checkpoint_every")), "{:?}", out.maps);
+    assert!(out.phase_ends.exists() && out.checkpoints.is_empty());
     let toy = ExperimentConfig::load(&TINY_RSA.replace("\"point-imaze\"", "\"toy-room\""), &[], &reg)
         .expect("toy config");
     std::fs::write(dir.join("config.toml"), toy.to_toml().expect("toml")).expect("write");

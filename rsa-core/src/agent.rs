@@ -69,6 +69,11 @@ pub enum AgentEvent {
         to: Phase,
         /// Why (`success`, `horizon`, `informative_state`, `abort`, ...).
         reason: String,
+        /// The env state when the switch was reported (the trainer fills it in after the step in
+        /// which the agent switched; empty from an agent, and in runs written before it was
+        /// recorded). Where reset attempts end, for diagnostics.
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        state: Vec<f32>,
     },
     /// The forward phase was aborted by the irreversibility test (`psi <= lambda3`).
     Abort {

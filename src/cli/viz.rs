@@ -1,4 +1,5 @@
-//! `rsa viz RUN_DIR`: the maps of I and psi per checkpoint (paper Fig. 5 and 6) as one PNG.
+//! `rsa viz RUN_DIR`: where phases end and the human steps in (any agent), and the maps of I and
+//! psi per checkpoint (paper Fig. 5 and 6) when the agent has them.
 
 use std::path::PathBuf;
 
@@ -56,6 +57,10 @@ pub fn viz(registry: &Registry, a: &VizArgs) -> Result<(), CliError> {
             );
         }
     }
-    outln!("wrote {}", out.png.display());
+    outln!("wrote {}", out.phase_ends.display());
+    match &out.maps {
+        Ok(png) => outln!("wrote {}", png.display()),
+        Err(why) => outln!("no I / psi maps: {why}"),
+    }
     Ok(())
 }

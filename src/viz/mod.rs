@@ -1,8 +1,10 @@
-//! Pictures of a run: `rsa viz` (the paper's Fig. 5 and 6 maps of `I` and `psi` per checkpoint)
+//! Pictures of a run: `rsa viz` (the paper's Fig. 5 and 6 maps of `I` and `psi` per checkpoint,
+//! and where phases end and the human steps in)
 //! and `rsa plot` (Fig. 4 layout: success rate and manual resets against env steps).
 
 mod checkpoint_maps;
 mod error;
+mod phase_ends;
 mod run_curves;
 mod state_grid;
 mod viz_figure;
@@ -12,7 +14,10 @@ pub use checkpoint_maps::{
     CheckpointMaps, Lambda3Source, Map, MapKind, Thresholds, VizPoints, probe_maps, quantile,
 };
 pub use error::VizError;
+pub use phase_ends::{PhaseEndWindow, draw_phase_ends, read_phase_ends};
 pub use run_curves::plot_runs;
 pub use state_grid::{DEFAULT_RESOLUTION, StateGrid};
 pub use viz_figure::{PANEL_PIXELS_PER_METRE, draw_viz_figure, viz_figure_size};
-pub use viz_run::{VizOptions, VizOutput, evenly_spaced, load_run_config, maze_of, viz_run};
+pub use viz_run::{
+    PHASE_END_WINDOWS, VizOptions, VizOutput, evenly_spaced, load_run_config, maze_of, viz_run,
+};

@@ -11,8 +11,8 @@ use rsa_envs_bullet::{
 use rsa_plugins::{Experiment, ExperimentConfig, PluginKind, Registry};
 
 use super::{
-    CheckpointMaps, DEFAULT_RESOLUTION, StateGrid, Thresholds, VizError, VizPoints, draw_viz_figure,
-    probe_maps,
+    CheckpointMaps, DEFAULT_RESOLUTION, StateGrid, Thresholds, VizError, VizPoints, draw_phase_ends,
+    draw_viz_figure, probe_maps, read_phase_ends,
 };
 
 /// Options of [`viz_run`].
@@ -37,13 +37,19 @@ impl Default for VizOptions {
 /// What [`viz_run`] produced.
 #[derive(Debug, Clone)]
 pub struct VizOutput {
-    /// The PNG written.
-    pub png: PathBuf,
+    /// The maps of `I` and `psi` (`viz.png`), or why they were not drawn (an agent without
+    /// models to probe, a run without checkpoints).
+    pub maps: Result<PathBuf, String>,
+    /// Where phases ended and the human stepped in (`phase_ends.png`), for every agent.
+    pub phase_ends: PathBuf,
     /// The grid the maps are on.
     pub grid: StateGrid,
-    /// The maps, one entry per checkpoint shown, oldest first.
+    /// The maps, one entry per checkpoint shown, oldest first (empty when none were drawn).
     pub checkpoints: Vec<CheckpointMaps>,
 }
+
+/// Stretches of env steps in `phase_ends.png`.
+pub const PHASE_END_WINDOWS: usize = 4;
 
 /// Up to `max` of `n` indices, evenly spaced with the first and last included (`max = 0`: all).
 pub fn evenly_spaced(n: usize, max: usize) -> Vec<usize> {
@@ -90,20 +96,26 @@ pub fn load_run_config(run_dir: &Path, registry: &Registry) -> Result<Experiment
     Ok(ExperimentConfig::load(&text, &[], registry)?)
 }
 
-/// Draws the maps of (up to `opts.max_checkpoints`) checkpoints of the run in `run_dir` into
-/// `<out>/viz.png`.
+/// Draws where the run's phases ended into `<out>/phase_ends.png` and the maps of (up to
+/// `opts.max_checkpoints`) checkpoints into `<out>/viz.png` when the agent has models to probe.
 pub fn viz_run(run_dir: &Path, registry: &Registry, opts: &VizOptions) -> Result<VizOutput, VizError> {
     let cfg = load_run_config(run_dir, registry)?;
     let layout = maze_of(&cfg, registry)?;
-    let thresholds = Thresholds::from_params(&cfg.algorithm.params)?;
+    let out = opts.out.clone().unwrap_or_else(|| run_dir.join("viz"));
+    std::fs::create_dir_all(&out).map_err(|e| VizError::io(&out, e))?;
+    let phase_ends = out.join("phase_ends.png");
+    let windows = read_phase_ends(run_dir, cfg.train.steps, PHASE_END_WINDOWS)?;
+    draw_phase_ends(&layout, &windows, &phase_ends)?;
+    let grid = StateGrid::new(&layout, opts.resolution);
     let all = Trainer::checkpoints(run_dir)?;
     if all.is_empty() {
-        return Err(VizError::Unsupported(format!(
+        let why = format!(
             "{}: no checkpoints; train with --set train.checkpoint_every=N",
             run_dir.join("checkpoints").display()
-        )));
+        );
+        return Ok(VizOutput { maps: Err(why), phase_ends, grid, checkpoints: vec![] });
     }
-    let grid = StateGrid::new(&layout, opts.resolution);
+    let thresholds = Thresholds::from_params(&cfg.algorithm.params)?;
     let rest = registry
         .build_task(&cfg.task)?
         .make(cfg.seed)
@@ -116,16 +128,13 @@ pub fn viz_run(run_dir: &Path, registry: &Registry, opts: &VizOptions) -> Result
         let env_step = exp.trainer.load_checkpoint(&all[i])?;
         let agent = exp.trainer.agent_mut();
         let name = agent.name().to_string();
-        let probe = agent.probe().ok_or_else(|| {
-            VizError::Unsupported(format!(
-                "agent \"{name}\" exposes no I / psi models to draw (Agent::probe)"
-            ))
-        })?;
+        let Some(probe) = agent.probe() else {
+            let why = format!("agent \"{name}\" exposes no I / psi models to draw (Agent::probe)");
+            return Ok(VizOutput { maps: Err(why), phase_ends, grid, checkpoints: vec![] });
+        };
         checkpoints.push(probe_maps(probe, &grid, &thresholds, &points, &rest, env_step)?);
     }
-    let out = opts.out.clone().unwrap_or_else(|| run_dir.join("viz"));
-    std::fs::create_dir_all(&out).map_err(|e| VizError::io(&out, e))?;
     let png = out.join("viz.png");
     draw_viz_figure(&layout, &grid, &checkpoints, &png)?;
-    Ok(VizOutput { png, grid, checkpoints })
+    Ok(VizOutput { maps: Ok(png), phase_ends, grid, checkpoints })
 }

@@ -35,7 +35,7 @@ impl Outbox {
     /// Switches `phase` to `to` (recorded with `reason`), restarts the phase clock `t` and marks
     /// the phase as ended.
     pub(crate) fn switch(&mut self, phase: &mut Phase, t: &mut u64, to: Phase, reason: &str) {
-        self.push(AgentEvent::PhaseSwitch { from: *phase, to, reason: reason.into() });
+        self.push(AgentEvent::PhaseSwitch { from: *phase, to, reason: reason.into(), state: Vec::new() });
         *phase = to;
         *t = 0;
         self.phase_ended = true;

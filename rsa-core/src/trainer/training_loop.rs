@@ -259,16 +259,27 @@ impl Trainer {
                 next_obs: &next,
                 env_step: self.state.env_step,
             })?;
-            for e in fb.events {
-                match e {
+            for mut e in fb.events {
+                match &mut e {
                     AgentEvent::GoalSelected { .. } => self.state.iterations += 1,
                     AgentEvent::Abort { .. } => self.state.aborts += 1,
-                    AgentEvent::PhaseSwitch { .. } => {}
+                    AgentEvent::PhaseSwitch { state, .. } => {
+                        if state.is_empty() {
+                            state.clone_from(&next.state);
+                        }
+                    }
                 }
                 self.log(EventKind::Agent(e))?;
             }
             if let Some(rule) = fb.request_reset {
-                self.manual_reset(ResetCause::AlgorithmRule(rule))?;
+                // A rule that fires while the agent is in a trap is a trap fall: the human had to
+                // step in anyway, so the count by cause stays the same for every algorithm.
+                let cause = if self.env.is_irreversible() {
+                    ResetCause::Irreversible
+                } else {
+                    ResetCause::AlgorithmRule(rule)
+                };
+                self.manual_reset(cause)?;
             } else if self.supervisor.needs_reset(self.env.as_ref(), fb.phase_ended) {
                 self.manual_reset(ResetCause::Irreversible)?;
             } else if fb.episode_reset {
