@@ -1,5 +1,7 @@
 //! Fig. 4 of the paper for one task: success rate (top) and cumulative manual resets (bottom)
-//! against env steps, one colour per algorithm, mean line with a +- std band.
+//! against env steps, one colour per algorithm, mean line with a +- std band; in the reset panel a
+//! dashed line of the same colour counts the trap falls alone (the rest is the algorithm's own
+//! rule, e.g. LNT's failed reset attempts).
 
 use std::path::Path;
 
@@ -56,9 +58,9 @@ pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Res
     let r_max = summary.rows.iter().map(|r| r.resets_mean + r.resets_std).fold(1.0, f64::max) * 1.05;
     let panels: [(&DrawingArea<_, _>, &str, f64, Column); 2] = [
         (&top, "success rate", 1.0, |r| (r.success_mean, r.success_std)),
-        (&bottom, "manual resets", r_max, |r| (r.resets_mean, r.resets_std)),
+        (&bottom, "manual resets (dashed: trap falls only)", r_max, |r| (r.resets_mean, r.resets_std)),
     ];
-    for (area, label, y_max, value) in panels {
+    for (p, (area, label, y_max, value)) in panels.into_iter().enumerate() {
         let mut chart = ChartBuilder::on(area)
             .margin(12)
             .margin_right(40)
@@ -96,6 +98,16 @@ pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Res
                 .map_err(|e| err(&e))?
                 .label(a.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
+            if p == 1 {
+                let falls = summary
+                    .rows
+                    .iter()
+                    .filter(|r| &r.algorithm == a)
+                    .map(|r| (r.env_step as f64, r.irreversible_resets_mean));
+                chart
+                    .draw_series(DashedLineSeries::new(falls, 8, 6, colour.stroke_width(2)))
+                    .map_err(|e| err(&e))?;
+            }
         }
         chart
             .configure_series_labels()
