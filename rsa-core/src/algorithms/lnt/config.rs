@@ -46,7 +46,10 @@ pub struct LntConfig {
     /// Failed reset attempts in a row before LNT asks for a manual reset, its `N` (default: 2).
     pub max_reset_attempts: u32,
     /// Scale of the task-specific reset reward `-scale * min(1, ||m(s') - m(s_0)|| / d_max)`,
-    /// `d_max` the diagonal of the goal box (default: 1.0).
+    /// `d_max` the diagonal of the goal box (default: 10.0). At 1.0 the reward a step closer earns
+    /// is too small against SAC's entropy term: the reset policy crept toward the start and ran
+    /// out of time, and 2/3 of LNT's manual resets on PointIMaze-Trap were its own rule (77.0
+    /// resets per run against 15.6 at 10.0, 5 seeds; docs/results.md, "LNT's reset reward scale").
     pub reset_reward_scale: f32,
     /// **Privileged** trap term of the reset reward: `-privileged_trap_penalty` more per step
     /// whose next state is irreversible, read from the task's ground truth through
@@ -72,7 +75,7 @@ impl Default for LntConfig {
             q_quantile_every: 500,
             q_warmup: 2000,
             max_reset_attempts: 2,
-            reset_reward_scale: 1.0,
+            reset_reward_scale: 10.0,
             privileged_trap_penalty: 1.0,
             goals: GoalSchedule::single(),
             forward: GoalPolicyConfig::default(),
