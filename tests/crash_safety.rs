@@ -15,6 +15,7 @@ steps = 900
 eval_every = 150
 checkpoint_every = 300
 keep_checkpoints = 2
+stats_every = 150
 [eval]
 episodes = 6
 horizon = 30
@@ -112,6 +113,11 @@ fn metrics_without_time(dir: &Path) -> Vec<String> {
         .collect()
 }
 
+/// `stats.csv` as text.
+fn stats(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("stats.csv")).expect("stats.csv")
+}
+
 /// Every events line parses, steps never go back, metrics steps strictly increase.
 fn assert_logs_clean(dir: &Path) {
     let rows = RunDir::read_metrics(dir).expect("metrics parse");
@@ -139,6 +145,14 @@ fn a_kill_at_every_write_point_of_a_checkpoint_never_prevents_resume() {
     let cfg = load(TOY_RSA, &[]);
     run(&cfg, &whole, false);
     let reference = metrics_without_time(&whole);
+    let reference_stats = stats(&whole);
+    let names: Vec<&str> = reference_stats.lines().skip(1).filter_map(|l| l.split(',').nth(1)).collect();
+    for want in ["forward/losses/critic", "forward/charts/alpha", "charts/reset_reward", "losses/sie_bce"] {
+        assert!(names.contains(&want), "stats.csv has no {want}: {names:?}");
+    }
+    let steps: Vec<&str> = reference_stats.lines().skip(1).filter_map(|l| l.split(',').next()).collect();
+    assert_eq!(steps.first(), Some(&"150"), "one window per 150 steps");
+    assert_eq!(steps.last(), Some(&"900"));
     let ckpts = |d: &Path| rsa::core::trainer::Trainer::checkpoints(d).expect("list").len();
     assert_eq!(ckpts(&whole), 2, "keep_checkpoints = 2 prunes the oldest of three");
 
@@ -162,6 +176,7 @@ fn a_kill_at_every_write_point_of_a_checkpoint_never_prevents_resume() {
         );
         assert!(r.env_exact);
         assert_eq!(metrics_without_time(&dir), reference, "kill at write point {n}");
+        assert_eq!(stats(&dir), reference_stats, "kill at write point {n}: stats.csv");
         assert_logs_clean(&dir);
         let left: Vec<String> = std::fs::read_dir(dir.join("checkpoints"))
             .expect("ls")
@@ -222,14 +237,17 @@ fn a_torn_last_line_is_dropped_not_fused() {
     write!(m, "750,1.2,0.5").expect("write");
     let mut e = std::fs::OpenOptions::new().append(true).open(dir.join("events.jsonl")).expect("open");
     write!(e, "{{\"step\":601,\"event\":\"manual_re").expect("write");
-    drop((m, e));
+    let mut st = std::fs::OpenOptions::new().append(true).open(dir.join("stats.csv")).expect("open");
+    write!(st, "750,forward/losses/cri").expect("write");
+    drop((m, e, st));
     let exp = run(&load(TOY_RSA, &["train.steps=900"]), &dir, true);
     let t = exp.resumed.expect("resumed").truncated;
-    assert_eq!((t.metrics_rows, t.event_lines), (1, 1));
+    assert_eq!((t.metrics_rows, t.event_lines, t.stats_rows), (1, 1, 1));
     assert_logs_clean(&dir);
     let whole = tempdir("torn-whole");
     run(&load(TOY_RSA, &[]), &whole, false);
     assert_eq!(metrics_without_time(&dir), metrics_without_time(&whole));
+    assert_eq!(stats(&dir), stats(&whole));
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&whole);
 }
@@ -253,6 +271,11 @@ fn resumed_point_imaze_trap_run_is_bit_identical_to_an_uninterrupted_one() {
     assert!(r.env_exact, "the Bullet world was not replayed bit-exactly");
     assert_eq!(r.truncated.metrics_rows, 2, "the rows of 3500 and 3800 are cut and written again");
     assert_eq!(metrics_without_time(&split), metrics_without_time(&whole));
+    assert_eq!(
+        stats(&split),
+        stats(&whole),
+        "windows end at multiples of 1000: the resumed file is the same"
+    );
     assert_logs_clean(&split);
     let _ = std::fs::remove_dir_all(&whole);
     let _ = std::fs::remove_dir_all(&split);

@@ -6,8 +6,8 @@ use std::sync::OnceLock;
 
 use rsa::plugins::{Experiment, ExperimentConfig, Registry};
 use rsa::viz::{
-    MapKind, VizError, VizOptions, evenly_spaced, load_run_config, maze_of, plot_runs, viz_figure_size,
-    viz_run,
+    MapKind, PANEL_HEIGHT, SCALAR_FIGURE_WIDTH, VizError, VizOptions, evenly_spaced, load_run_config,
+    maze_of, plot_runs, plot_scalars, read_scalar, viz_figure_size, viz_run,
 };
 
 const TINY_RSA: &str = r#"
@@ -16,6 +16,7 @@ seed = 5
 steps = 600
 eval_every = 300
 checkpoint_every = 300
+stats_every = 200
 [eval]
 episodes = 4
 horizon = 30
@@ -149,6 +150,21 @@ fn plot_draws_the_curves_of_runs() {
     assert_eq!(png_size(&out), rsa::plot::FIGURE_SIZE);
     assert!(matches!(plot_runs(&[], &out), Err(VizError::Unsupported(_))));
     assert!(matches!(plot_runs(&[Path::new("/nonexistent/run")], &out), Err(VizError::Core(_))));
+}
+
+#[test]
+fn plot_draws_named_statistics_and_names_the_ones_there_are() {
+    let (rows, names) = read_scalar(run(), "forward/losses/critic").expect("stats.csv");
+    assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), vec![200, 400, 600], "one mean per window");
+    assert!(rows.iter().all(|r| r.1.is_finite() && r.1 >= 0.0), "a squared TD error: {rows:?}");
+    assert!(names.contains("reset/losses/critic") && names.contains("losses/sie_bce"), "{names:?}");
+    let out = tempdir("scalars").with_extension("png");
+    let labels = vec!["tiny".to_string()];
+    let two = ["forward/losses/critic".to_string(), "charts/sie_positive_rate".to_string()];
+    plot_scalars(&[run()], &labels, &two, &out).expect("plot");
+    assert_eq!(png_size(&out), (SCALAR_FIGURE_WIDTH, 2 * PANEL_HEIGHT));
+    let err = plot_scalars(&[run()], &labels, &["nope".to_string()], &out).expect_err("unknown name");
+    assert!(err.to_string().contains("forward/losses/actor"), "the error lists the names: {err}");
 }
 
 #[test]

@@ -71,8 +71,14 @@ fn one() -> usize {
 pub const MAX_CONFIG_BYTES: usize = 1 << 20;
 
 /// Keys `--set` may change on `--resume`: the loop's schedule, not what was learned or how.
-pub const RESUMABLE_KEYS: [&str; 5] =
-    ["train.steps", "train.eval_every", "train.checkpoint_every", "train.keep_checkpoints", "threads"];
+pub const RESUMABLE_KEYS: [&str; 6] = [
+    "train.steps",
+    "train.eval_every",
+    "train.checkpoint_every",
+    "train.keep_checkpoints",
+    "train.stats_every",
+    "threads",
+];
 
 /// The default experiment (RSA on PointIMaze-Trap), embedded in the binary.
 pub const DEFAULT_CONFIG: &str = include_str!("../../configs/default.toml");

@@ -99,11 +99,13 @@ pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Res
                 .label(a.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
             if p == 1 {
-                let falls = summary
+                // Single runs (`rsa plot`) carry no causes (NaN): nothing dashed for them.
+                let falls: Vec<(f64, f64)> = summary
                     .rows
                     .iter()
-                    .filter(|r| &r.algorithm == a)
-                    .map(|r| (r.env_step as f64, r.irreversible_resets_mean));
+                    .filter(|r| &r.algorithm == a && r.irreversible_resets_mean.is_finite())
+                    .map(|r| (r.env_step as f64, r.irreversible_resets_mean))
+                    .collect();
                 chart
                     .draw_series(DashedLineSeries::new(falls, 8, 6, colour.stroke_width(2)))
                     .map_err(|e| err(&e))?;

@@ -6,6 +6,7 @@ mod checkpoint_maps;
 mod error;
 mod phase_ends;
 mod run_curves;
+mod scalar_curves;
 mod state_grid;
 mod viz_figure;
 mod viz_run;
@@ -15,7 +16,8 @@ pub use checkpoint_maps::{
 };
 pub use error::VizError;
 pub use phase_ends::{PhaseEndWindow, draw_phase_ends, read_phase_ends};
-pub use run_curves::plot_runs;
+pub use run_curves::{plot_runs, run_labels};
+pub use scalar_curves::{PANEL_HEIGHT, SCALAR_FIGURE_WIDTH, ScalarRows, plot_scalars, read_scalar};
 pub use state_grid::{DEFAULT_RESOLUTION, StateGrid};
 pub use viz_figure::{PANEL_PIXELS_PER_METRE, draw_viz_figure, viz_figure_size};
 pub use viz_run::{

@@ -13,7 +13,7 @@ use crate::render::RenderError;
 
 /// The runs' labels: directory names, or whole paths when two names coincide (`seed_0` of two
 /// algorithms), so that no two runs merge into one line.
-fn labels(dirs: &[&Path]) -> Vec<String> {
+pub fn run_labels(dirs: &[&Path]) -> Vec<String> {
     let name = |d: &Path| {
         d.file_name().map_or_else(|| d.display().to_string(), |n| n.to_string_lossy().into_owned())
     };
@@ -46,7 +46,7 @@ pub fn plot_runs(run_dirs: &[&Path], out: &Path) -> Result<(), VizError> {
     if run_dirs.is_empty() {
         return Err(VizError::Unsupported("rsa plot: give at least one run directory".into()));
     }
-    let algorithms = labels(run_dirs);
+    let algorithms = run_labels(run_dirs);
     let mut rows = vec![];
     for (dir, label) in run_dirs.iter().zip(&algorithms) {
         rows.extend(RunDir::read_metrics(dir)?.iter().map(|m| row(label, m)));

@@ -37,7 +37,8 @@ impl GoalChaser {
         policy_rng: Rng,
         rng: Rng,
     ) -> Self {
-        let policy = GoalPolicy::new(cfg, learner, GoalReward::sparse(task.spec.success.clone()), policy_rng);
+        let policy = GoalPolicy::new(cfg, learner, GoalReward::sparse(task.spec.success.clone()), policy_rng)
+            .scoped("forward");
         let goal = vec![0.0; task.spec.goal_dim];
         Self { task, policy, rng, goal, t: 0, k: 0 }
     }

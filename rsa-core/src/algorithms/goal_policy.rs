@@ -60,6 +60,8 @@ pub struct GoalPolicy {
     rng: Rng,
     credit: f64,
     updates: u64,
+    /// Where its update statistics are reported (`forward`, `reset`, ...): see [`GoalPolicy::scoped`].
+    scope: &'static str,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -82,7 +84,14 @@ impl GoalPolicy {
         };
         let batch = TransitionBatch::new(learner.batch_size().max(1), dims);
         let buffer = ReplayBuffer::new(cfg.buffer_capacity, dims);
-        Self { cfg, learner, buffer, batch, reward, rng, credit: 0.0, updates: 0 }
+        Self { cfg, learner, buffer, batch, reward, rng, credit: 0.0, updates: 0, scope: "policy" }
+    }
+
+    /// Reports the update statistics under `scope` (`forward/losses/critic`); `policy` by default.
+    #[must_use]
+    pub fn scoped(mut self, scope: &'static str) -> Self {
+        self.scope = scope;
+        self
     }
 
     /// An action for one row.
@@ -151,7 +160,7 @@ impl GoalPolicy {
             stats = self.learner.update(&self.batch)?;
             self.updates += 1;
         }
-        Ok(stats)
+        Ok(if stats.is_empty() { stats } else { stats.scoped(self.scope) })
     }
 
     /// Updates done so far.

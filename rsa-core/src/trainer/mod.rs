@@ -15,12 +15,16 @@ mod checkpoint_file;
 mod evaluator;
 mod progress;
 mod run_dir;
+mod stat_window;
 mod supervisor;
 mod training_loop;
 
 pub use checkpoint_file::{WRITE_POINTS, WriteFault};
 pub use evaluator::{EpisodeEnd, EvalResult, Evaluator, EvaluatorConfig, greedy_episode};
 pub use progress::{Progress, ProgressInfo, Summary};
-pub use run_dir::{ConfigChange, EventKind, LoopEvent, MetricsRow, RunDir, TrainerEvent, Truncated};
+pub use run_dir::{
+    ConfigChange, EventKind, LoopEvent, MetricsRow, RunDir, STATS_HEADER, TrainerEvent, Truncated,
+};
+pub use stat_window::StatWindow;
 pub use supervisor::{Supervisor, SupervisorConfig};
 pub use training_loop::{Resumed, Trainer, TrainerConfig};

@@ -1,5 +1,6 @@
 //! The run directory: `config.toml` as resolved, `metrics.csv` (one row per evaluation),
-//! `events.jsonl` (phase switches, aborts, manual resets) and `checkpoints/`.
+//! `events.jsonl` (phase switches, aborts, manual resets), `stats.csv` (learner statistics per
+//! window of env steps, long form: `env_step,name,value`) and `checkpoints/`.
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -117,6 +118,9 @@ pub struct ConfigChange {
     pub to: String,
 }
 
+/// CSV header of `stats.csv`: one row per statistic and window (long form, as pandas reads it).
+pub const STATS_HEADER: &str = "env_step,name,value";
+
 /// What [`RunDir::truncate_to`] cut from the logs.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Truncated {
@@ -124,16 +128,19 @@ pub struct Truncated {
     pub metrics_rows: usize,
     /// Lines of `events.jsonl` dropped (after the step, or a torn or unreadable line).
     pub event_lines: usize,
+    /// Rows of `stats.csv` dropped (after the step, or a torn last line).
+    pub stats_rows: usize,
 }
 
 /// Names whose presence marks a directory as a run directory.
-const RUN_FILES: [&str; 4] = ["config.toml", "metrics.csv", "events.jsonl", "checkpoints"];
+const RUN_FILES: [&str; 5] = ["config.toml", "metrics.csv", "events.jsonl", "stats.csv", "checkpoints"];
 
 /// Writers of a run directory.
 pub struct RunDir {
     path: PathBuf,
     metrics: BufWriter<File>,
     events: BufWriter<File>,
+    stats: BufWriter<File>,
 }
 
 impl RunDir {
@@ -160,7 +167,11 @@ impl RunDir {
             writeln!(metrics, "{METRICS_HEADER}").map_err(|e| Error::io(path.join("metrics.csv"), e))?;
         }
         let events = BufWriter::new(open("events.jsonl")?);
-        Ok(Self { path: path.to_path_buf(), metrics, events })
+        let mut stats = BufWriter::new(open("stats.csv")?);
+        if !resume {
+            writeln!(stats, "{STATS_HEADER}").map_err(|e| Error::io(path.join("stats.csv"), e))?;
+        }
+        Ok(Self { path: path.to_path_buf(), metrics, events, stats })
     }
 
     /// Whether `path` holds files of a run (`config.toml`, `metrics.csv`, `events.jsonl` or a
@@ -213,6 +224,16 @@ impl RunDir {
         .map_err(|e| Error::io(&p, e))
     }
 
+    /// Appends the window's statistics at `env_step`, one row each (`NaN`/`inf` written as such).
+    /// Names are written as given: keep commas and quotes out of them.
+    pub fn write_stats(&mut self, env_step: u64, means: &[(String, f64)]) -> Result<(), Error> {
+        let p = self.path.join("stats.csv");
+        for (name, v) in means {
+            writeln!(self.stats, "{env_step},{name},{v}").map_err(|e| Error::io(&p, e))?;
+        }
+        Ok(())
+    }
+
     /// Appends an event line.
     pub fn write_event(&mut self, e: &TrainerEvent) -> Result<(), Error> {
         let p = self.path.join("events.jsonl");
@@ -223,7 +244,11 @@ impl RunDir {
     /// Flushes the event log.
     pub fn flush(&mut self) -> Result<(), Error> {
         let p = self.path.clone();
-        self.events.flush().and_then(|()| self.metrics.flush()).map_err(|e| Error::io(p, e))
+        self.events
+            .flush()
+            .and_then(|()| self.metrics.flush())
+            .and_then(|()| self.stats.flush())
+            .map_err(|e| Error::io(p, e))
     }
 
     /// Flushes both logs and fsyncs them: what they hold survives a crash from here on.
@@ -233,6 +258,7 @@ impl RunDir {
             w.get_ref().sync_data().map_err(|e| Error::io(self.path.join(name), e))
         };
         sync(&self.metrics, "metrics.csv")?;
+        sync(&self.stats, "stats.csv")?;
         sync(&self.events, "events.jsonl")
     }
 
@@ -256,7 +282,19 @@ impl RunDir {
         let event_lines = cut_log(&self.path.join("events.jsonl"), step, |line, _| {
             serde_json::from_str::<serde_json::Value>(line).ok()?.get("step")?.as_u64()
         })?;
-        Ok(Truncated { metrics_rows, event_lines })
+        let stats_rows = cut_log(&self.path.join("stats.csv"), step, |line, i| {
+            if i == 0 {
+                return (line == STATS_HEADER).then_some(0);
+            }
+            line.split(',').next()?.parse::<u64>().ok()
+        })?;
+        let sp = self.path.join("stats.csv");
+        if std::fs::metadata(&sp).map(|m| m.len() == 0).unwrap_or(true) {
+            writeln!(self.stats, "{STATS_HEADER}")
+                .and_then(|()| self.stats.flush())
+                .map_err(|e| Error::io(&sp, e))?;
+        }
+        Ok(Truncated { metrics_rows, event_lines, stats_rows })
     }
 
     /// Reads `metrics.csv` of a run directory.

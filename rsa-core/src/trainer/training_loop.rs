@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 use super::checkpoint_file::{self as file, WriteFault};
 use super::run_dir::{ConfigChange, EventKind, LoopEvent, Truncated};
 use super::supervisor::cause_key;
-use super::{Evaluator, MetricsRow, Progress, ProgressInfo, RunDir, Summary, Supervisor, TrainerEvent};
+use super::{
+    Evaluator, MetricsRow, Progress, ProgressInfo, RunDir, StatWindow, Summary, Supervisor, TrainerEvent,
+};
 use crate::{Agent, AgentEvent, Env, EnvError, EnvEvent, Error, Observation, ResetCause, StepRecord};
 
 /// Configuration of the [`Trainer`] loop.
@@ -28,11 +30,22 @@ pub struct TrainerConfig {
     /// Checkpoints kept in `checkpoints/`: older ones are deleted after each write; 0 = keep all
     /// (default: 5).
     pub keep_checkpoints: usize,
+    /// Env steps per window of learner statistics: the mean of every `Stats` value the agent
+    /// reported in the window is written to `stats.csv` at its end; 0 = none (default: 1000).
+    /// Windows end at multiples of it; after a resume from a checkpoint between two window
+    /// ends, the first window covers the steps since the checkpoint only.
+    pub stats_every: u64,
 }
 
 impl Default for TrainerConfig {
     fn default() -> Self {
-        Self { steps: 100_000, eval_every: 5_000, checkpoint_every: 0, keep_checkpoints: 5 }
+        Self {
+            steps: 100_000,
+            eval_every: 5_000,
+            checkpoint_every: 0,
+            keep_checkpoints: 5,
+            stats_every: 1000,
+        }
     }
 }
 
@@ -98,6 +111,8 @@ pub struct Trainer {
     last_checkpoint: Option<(u64, PathBuf)>,
     /// A kill to simulate while writing the next checkpoint (tests).
     fault: Option<WriteFault>,
+    /// The learner statistics of the current `stats_every` window.
+    stats: StatWindow,
 }
 
 impl Trainer {
@@ -135,6 +150,7 @@ impl Trainer {
             stop: None,
             last_checkpoint: None,
             fault: None,
+            stats: StatWindow::new(),
         }
     }
 
@@ -259,6 +275,7 @@ impl Trainer {
                 next_obs: &next,
                 env_step: self.state.env_step,
             })?;
+            self.stats.add(&fb.stats);
             for mut e in fb.events {
                 match &mut e {
                     AgentEvent::GoalSelected { .. } => self.state.iterations += 1,
@@ -293,6 +310,12 @@ impl Trainer {
             if t.is_multiple_of(self.cfg.eval_every) || t == self.cfg.steps {
                 self.evaluate(wall0 + started.elapsed().as_secs_f64())?;
                 progress.evaluated(&info(self, &started));
+            }
+            if self.cfg.stats_every > 0 && t.is_multiple_of(self.cfg.stats_every) {
+                let means = self.stats.take_means();
+                if let Some(rd) = self.run_dir.as_mut() {
+                    rd.write_stats(t, &means)?;
+                }
             }
             if self.cfg.checkpoint_every > 0 && t.is_multiple_of(self.cfg.checkpoint_every) {
                 self.state.wall_time_s = wall0 + started.elapsed().as_secs_f64();

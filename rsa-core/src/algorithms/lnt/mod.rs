@@ -91,8 +91,10 @@ impl Lnt {
         let spec = &task.spec;
         let reward = GoalReward::sparse(spec.success.clone());
         let pi_f =
-            GoalPolicy::new(cfg.forward.clone(), parts.forward, reward.clone(), stream(seed, "lnt/pi_f"));
-        let pi_r = GoalPolicy::new(cfg.reset.clone(), parts.reset, reward, stream(seed, "lnt/pi_r"));
+            GoalPolicy::new(cfg.forward.clone(), parts.forward, reward.clone(), stream(seed, "lnt/pi_f"))
+                .scoped("forward");
+        let pi_r =
+            GoalPolicy::new(cfg.reset.clone(), parts.reset, reward, stream(seed, "lnt/pi_r")).scoped("reset");
         let d_max = l2(&spec.goal_low, &spec.goal_high).max(f32::MIN_POSITIVE);
         let goals = GoalSource::new(cfg.goals.clone(), &task);
         let cur = Cursor {

@@ -88,8 +88,10 @@ impl R3l {
         cfg.goals.validate("algorithm.goals", Some(task.spec.goal_dim))?;
         let reward = GoalReward::sparse(task.spec.success.clone());
         let pi_f =
-            GoalPolicy::new(cfg.forward.clone(), parts.forward, reward.clone(), stream(seed, "r3l/pi_f"));
-        let pi_p = GoalPolicy::new(cfg.perturb.clone(), parts.perturb, reward, stream(seed, "r3l/pi_p"));
+            GoalPolicy::new(cfg.forward.clone(), parts.forward, reward.clone(), stream(seed, "r3l/pi_f"))
+                .scoped("forward");
+        let pi_p = GoalPolicy::new(cfg.perturb.clone(), parts.perturb, reward, stream(seed, "r3l/pi_p"))
+            .scoped("perturb");
         let goals = GoalSource::new(cfg.goals.clone(), &task);
         let cur = Cursor {
             phase: Phase::Forward,

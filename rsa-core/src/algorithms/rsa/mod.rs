@@ -131,8 +131,10 @@ impl Rsa {
         let spec = &task.spec;
         let reward = GoalReward::sparse(spec.success.clone());
         let pi_f =
-            GoalPolicy::new(cfg.forward.clone(), parts.forward, reward.clone(), stream(seed, "rsa/pi_f"));
-        let pi_r = GoalPolicy::new(cfg.reset.clone(), parts.reset, reward, stream(seed, "rsa/pi_r"));
+            GoalPolicy::new(cfg.forward.clone(), parts.forward, reward.clone(), stream(seed, "rsa/pi_f"))
+                .scoped("forward");
+        let pi_r =
+            GoalPolicy::new(cfg.reset.clone(), parts.reset, reward, stream(seed, "rsa/pi_r")).scoped("reset");
         let dims = TransitionDims { state: spec.state_dim, goal: spec.goal_dim, action: spec.action_dim };
         let sf_data = ReplayBuffer::new(cfg.forward.buffer_capacity.min(100_000), dims);
         let cur = Cursor {
