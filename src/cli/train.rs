@@ -100,10 +100,11 @@ pub fn train(registry: &Registry, args: &TrainArgs) -> Result<(), CliError> {
             eprintln!("skipped checkpoint {}: {why} (renamed to *.ckpt.bad)", p.display());
         }
         eprintln!("resumed from {} (env step {})", r.checkpoint.display(), r.env_step);
-        if r.truncated.metrics_rows + r.truncated.event_lines > 0 {
+        let t = r.truncated;
+        if t.metrics_rows + t.event_lines + t.stats_rows > 0 {
             eprintln!(
-                "cut back to step {}: {} metrics rows and {} event lines written after the checkpoint",
-                r.env_step, r.truncated.metrics_rows, r.truncated.event_lines
+                "cut back to step {}: {} metrics rows, {} event lines and {} stats rows written after the checkpoint",
+                r.env_step, t.metrics_rows, t.event_lines, t.stats_rows
             );
         }
         if !r.env_exact {
