@@ -8,6 +8,7 @@ use std::path::Path;
 use plotters::prelude::*;
 use rsa_plugins::compare::{CompareSummary, SummaryRow};
 
+use super::draw_legend;
 use super::font::ensure_font;
 
 /// A plot could not be drawn.
@@ -111,14 +112,7 @@ pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Res
                     .map_err(|e| err(&e))?;
             }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| err(&e))?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())

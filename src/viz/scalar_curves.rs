@@ -8,7 +8,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::VizError;
-use crate::plot::ensure_font;
+use crate::plot::{draw_legend, ensure_font};
 use crate::render::RenderError;
 
 /// Width of the figure in pixels; each panel is [`PANEL_HEIGHT`] high.
@@ -142,14 +142,7 @@ pub fn plot_scalars(
                 }
             }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(|e| draw_err(&e))?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(|e| draw_err(&e))?;
     }
     root.present().map_err(|e| draw_err(&e))?;
     Ok(())

@@ -262,38 +262,16 @@ impl RunDir {
         sync(&self.events, "events.jsonl")
     }
 
-    /// Cuts `metrics.csv` and `events.jsonl` back to the rows and events of env steps `<= step`
-    /// (the state of a checkpoint at `step`), dropping a torn last line (no final newline) and
-    /// anything after a line that does not parse; restores a missing metrics header.
+    /// Cuts `metrics.csv`, `events.jsonl` and `stats.csv` back to the rows and events of env steps
+    /// `<= step` (the state of a checkpoint at `step`), dropping a torn last line (no final newline)
+    /// and anything after a line that does not parse; restores a missing CSV header.
     pub fn truncate_to(&mut self, step: u64) -> Result<Truncated, Error> {
         self.flush()?;
-        let metrics_rows = cut_log(&self.path.join("metrics.csv"), step, |line, i| {
-            if i == 0 {
-                return (line == METRICS_HEADER).then_some(0);
-            }
-            line.split(',').next()?.parse::<u64>().ok()
-        })?;
-        let mp = self.path.join("metrics.csv");
-        if std::fs::metadata(&mp).map(|m| m.len() == 0).unwrap_or(true) {
-            writeln!(self.metrics, "{METRICS_HEADER}")
-                .and_then(|()| self.metrics.flush())
-                .map_err(|e| Error::io(&mp, e))?;
-        }
+        let metrics_rows = cut_csv(&self.path.join("metrics.csv"), &mut self.metrics, METRICS_HEADER, step)?;
         let event_lines = cut_log(&self.path.join("events.jsonl"), step, |line, _| {
             serde_json::from_str::<serde_json::Value>(line).ok()?.get("step")?.as_u64()
         })?;
-        let stats_rows = cut_log(&self.path.join("stats.csv"), step, |line, i| {
-            if i == 0 {
-                return (line == STATS_HEADER).then_some(0);
-            }
-            line.split(',').next()?.parse::<u64>().ok()
-        })?;
-        let sp = self.path.join("stats.csv");
-        if std::fs::metadata(&sp).map(|m| m.len() == 0).unwrap_or(true) {
-            writeln!(self.stats, "{STATS_HEADER}")
-                .and_then(|()| self.stats.flush())
-                .map_err(|e| Error::io(&sp, e))?;
-        }
+        let stats_rows = cut_csv(&self.path.join("stats.csv"), &mut self.stats, STATS_HEADER, step)?;
         Ok(Truncated { metrics_rows, event_lines, stats_rows })
     }
 
@@ -320,6 +298,21 @@ impl RunDir {
         }
         Ok(rows)
     }
+}
+
+/// [`cut_log`] for a CSV whose first column is the env step under `header`; writes the header
+/// through `w` (appending to `path`) when nothing is left of the file.
+fn cut_csv(path: &Path, w: &mut BufWriter<File>, header: &str, step: u64) -> Result<usize, Error> {
+    let dropped = cut_log(path, step, |line, i| {
+        if i == 0 {
+            return (line == header).then_some(0);
+        }
+        line.split(',').next()?.parse::<u64>().ok()
+    })?;
+    if std::fs::metadata(path).map(|m| m.len() == 0).unwrap_or(true) {
+        writeln!(w, "{header}").and_then(|()| w.flush()).map_err(|e| Error::io(path, e))?;
+    }
+    Ok(dropped)
 }
 
 /// Keeps the longest prefix of complete lines of `path` whose `step_of(line, index)` is `<= step`
