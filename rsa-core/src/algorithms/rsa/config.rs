@@ -73,6 +73,12 @@ pub struct RsaConfig {
     /// Hindsight pairs `(s_t, m(s_{t'}), 1)`, `t' >= t`, added to `B_f` per state of a forward
     /// rollout (default: 1; 0 = the paper's labels only). See `end_forward`.
     pub sie_hindsight: usize,
+    /// Share of a timed-out forward rollout's states, from its start, labelled `e = 0` for `I`
+    /// (default: 1.0, the paper's Eq. 3: every state). A state late in a failed rollout had only
+    /// the rest of the horizon left, so its failure says little about reaching `g_k` from it
+    /// within a whole horizon, which is what `I` estimates; 0.5 labels only the first half.
+    /// Reached and aborted rollouts label every state.
+    pub sie_failure_prefix: f32,
     /// Scale of the explorer bonus in the reset reward (default: 1.0).
     pub bonus_scale: f32,
     /// Ablation switch: with `false`, goals and initial states are drawn uniformly (RSA w/o SIE).
@@ -113,6 +119,7 @@ impl Default for RsaConfig {
             sie_refit_every: 500,
             sie_warmup: 500,
             sie_hindsight: 1,
+            sie_failure_prefix: 1.0,
             bonus_scale: 1.0,
             use_sie: true,
             use_sf: true,
@@ -177,6 +184,9 @@ impl RsaConfig {
         }
         if let Some(p) = self.reset_penalty.filter(|p| !(p.is_finite() && *p >= 0.0)) {
             return bad("reset_penalty", p.to_string(), "a number >= 0 (or leave it out: penalty)");
+        }
+        if !(self.sie_failure_prefix > 0.0 && self.sie_failure_prefix <= 1.0) {
+            return bad("sie_failure_prefix", self.sie_failure_prefix.to_string(), "a number in (0, 1]");
         }
         if !(self.bonus_scale.is_finite() && self.bonus_scale >= 0.0) {
             return bad("bonus_scale", self.bonus_scale.to_string(), "a number >= 0");

@@ -78,7 +78,7 @@ impl Rsa {
     }
 
     /// End of a forward rollout: Eq. 3 labels `e = 1` for every `(s_t, g_k)` of a rollout that
-    /// reached `g_k`, else 0; the final achieved goal, if given (not for a rollout ended by a
+    /// reached `g_k`, else 0 (a timed-out one: its first `sie_failure_prefix` share); the final achieved goal, if given (not for a rollout ended by a
     /// manual reset), joins the candidate set `G`.
     ///
     /// Hindsight pairs (our addition, `sie_hindsight` per state): the rollout did reach every
@@ -88,10 +88,14 @@ impl Rsa {
     pub(super) fn end_forward(&mut self, outcome: Outcome, final_achieved: Option<&[f32]>) {
         let (sd, gd) = (self.task.spec.state_dim, self.task.spec.goal_dim);
         let e = if outcome == Outcome::Reached { 1.0 } else { 0.0 };
-        for s in self.cur.rollout.chunks_exact(sd) {
+        let len = self.cur.rollout.len() / sd;
+        let labelled = match outcome {
+            Outcome::Failed { .. } => ((len as f64) * f64::from(self.cfg.sie_failure_prefix)).ceil() as usize,
+            _ => len,
+        };
+        for s in self.cur.rollout.chunks_exact(sd).take(labelled) {
             self.b_f.push(s, &self.cur.g_k, e);
         }
-        let len = self.cur.rollout.len() / sd;
         if final_achieved.is_some() && self.cur.rollout_ag.len() == len * gd {
             for t in 0..len {
                 for _ in 0..self.cfg.sie_hindsight {

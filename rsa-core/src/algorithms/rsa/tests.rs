@@ -349,3 +349,26 @@ fn every_forward_state_also_gets_a_hindsight_pair_reached_later_in_its_rollout()
     agent.end_forward(Outcome::Aborted, None);
     assert_eq!(agent.b_f.len(), 2);
 }
+
+#[test]
+fn a_failure_prefix_labels_only_the_start_of_a_timed_out_rollout() {
+    let cfg = RsaConfig { sie_hindsight: 0, sie_failure_prefix: 0.5, ..RsaConfig::default() };
+    let (mut agent, _env) = rsa(cfg, 0.3, 2.0);
+    let five = |agent: &mut Rsa| {
+        agent.cur.g_k = vec![9.0, 9.0];
+        agent.cur.rollout = (0..5).flat_map(|t| [t as f32, 0.0]).collect();
+        agent.cur.rollout_ag = (0..5).flat_map(|t| [t as f32 + 1.0, 0.0]).collect();
+    };
+    five(&mut agent);
+    agent.end_forward(Outcome::Failed { final_achieved: vec![5.0, 0.0] }, Some(&[5.0, 0.0]));
+    let b = agent.b_f.window(agent.b_f.len());
+    assert_eq!(b.labels, vec![0.0; 3], "ceil(0.5 x 5) negatives");
+    assert_eq!(b.states, vec![0.0, 0.0, 1.0, 0.0, 2.0, 0.0], "from the rollout's start");
+    // A reached rollout labels every state.
+    five(&mut agent);
+    agent.end_forward(Outcome::Reached, Some(&[9.0, 9.0]));
+    assert_eq!(agent.b_f.len(), 3 + 5);
+    let bad = RsaConfig { sie_failure_prefix: 0.0, ..RsaConfig::default() };
+    let err = bad.validate("algorithm").expect_err("0 labels nothing");
+    assert!(err.to_string().contains("sie_failure_prefix"), "{err}");
+}
