@@ -68,6 +68,24 @@ pub enum PluginError {
         /// Why.
         detail: String,
     },
+    /// A file of a sweep directory (`sweep.json`, a batch script, a cell's config) could not be
+    /// read or written.
+    #[error("{path}: {}", clip(detail))]
+    Sweep {
+        /// The file.
+        path: String,
+        /// Why.
+        detail: String,
+    },
+    /// A scheduler command (`sbatch`, `scontrol`, `scancel`) is missing, failed or refused; the
+    /// detail is its own message.
+    #[error("{command}: {}", clip(detail))]
+    Scheduler {
+        /// The command, e.g. `sbatch`.
+        command: String,
+        /// Its message (stderr), or what to install.
+        detail: String,
+    },
 }
 
 impl PluginError {
@@ -82,6 +100,11 @@ impl PluginError {
     /// A [`PluginError::Build`] from any displayable error.
     pub fn build(what: impl Into<String>, e: impl std::fmt::Display) -> Self {
         PluginError::Build { what: what.into(), detail: e.to_string() }
+    }
+
+    /// A [`PluginError::Sweep`] about the file `path`.
+    pub fn sweep(path: impl AsRef<std::path::Path>, e: impl std::fmt::Display) -> Self {
+        PluginError::Sweep { path: path.as_ref().display().to_string(), detail: e.to_string() }
     }
 }
 

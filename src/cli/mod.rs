@@ -21,6 +21,7 @@ macro_rules! out {
 
 mod bench;
 mod compare;
+mod compare_slurm;
 mod diagnose;
 mod error;
 mod listing;
@@ -66,7 +67,8 @@ enum Command {
     /// Benchmarks: env, linear models, learner.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
-    /// Run algorithms x seeds in parallel; write summary.csv, summary.md and a Fig. 4-style PNG.
+    /// Run algorithms x seeds in parallel or on Slurm; write summary.csv, summary.md and a Fig.
+    /// 4-style PNG.
     Compare(compare::CompareArgs),
 }
 

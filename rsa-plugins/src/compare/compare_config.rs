@@ -18,7 +18,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{ExperimentConfig, PluginError, PluginKind, Registry, apply_override, closest};
+use super::slurm::SlurmConfig;
+use crate::{Experiment, ExperimentConfig, PluginError, PluginKind, Registry, apply_override, closest};
 
 /// The `[compare]` table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -35,6 +36,10 @@ pub struct CompareSection {
     /// Per-algorithm parameters, merged into that algorithm's `[algorithm]` section.
     #[serde(default)]
     pub params: BTreeMap<String, toml::Table>,
+    /// Scheduler settings of `--backend slurm` (partition, account, time, ...; default: the
+    /// site's defaults). Checked whatever the backend.
+    #[serde(default)]
+    pub slurm: SlurmConfig,
 }
 
 fn five_seeds() -> Vec<u64> {
@@ -72,6 +77,23 @@ pub struct ComparePlan {
     pub jobs: usize,
     /// Algorithms in the order given.
     pub algorithms: Vec<String>,
+}
+
+impl ComparePlan {
+    /// Builds the first run of each algorithm without a run directory, so that an error only
+    /// construction finds (a goal of the wrong dimension, a network the task cannot feed) stops
+    /// the sweep before a scheduler queues it, not hours later on a compute node.
+    pub fn preflight(&self, registry: &Registry) -> Result<(), PluginError> {
+        for a in &self.algorithms {
+            if let Some(run) = self.runs.iter().find(|r| &r.algorithm == a) {
+                Experiment::build(&run.config, registry, None, false).map_err(|e| PluginError::Build {
+                    what: format!("{a} seed {}", run.seed),
+                    detail: e.to_string(),
+                })?;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl CompareConfig {
@@ -119,7 +141,7 @@ impl CompareConfig {
                 return Err(PluginError::invalid("compare.seeds", s, "distinct seeds"));
             }
         }
-        Ok(())
+        c.slurm.validate()
     }
 
     /// The experiment of one (algorithm, seed), resolved against `registry`.

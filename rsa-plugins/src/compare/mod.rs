@@ -1,10 +1,12 @@
 //! `rsa compare`: algorithms x seeds from one config, run in parallel across the cores (one
-//! numeric thread per run), aggregated into `summary.csv` and a Markdown table.
+//! numeric thread per run) or as a Slurm job array ([`slurm`]), aggregated into `summary.csv`
+//! and a Markdown table.
 
 mod aggregate;
 mod compare_config;
 mod reset_causes;
 mod runner;
+pub mod slurm;
 
 pub use aggregate::{AlgorithmSummary, CompareSummary, SUMMARY_HEADER, SummaryRow, aggregate_dir};
 pub use compare_config::{CompareConfig, ComparePlan, CompareSection, PlannedRun};
