@@ -2,20 +2,30 @@
 SHELL := /bin/bash
 CARGO ?= cargo
 APT_PACKAGES := libbullet-dev libclang-dev pkg-config valgrind fonts-dejavu-core
+# A one-node Slurm cluster for tests/slurm_cli.rs (installed without recommends: 8 packages;
+# nothing is started by the install).
+SLURM_PACKAGES := slurmctld slurmd slurm-client munge
 DEMO_ARGS ?=
 
 .PHONY: deps build demo test fmt lint unit valgrind bench clean
 
-## Installs the system packages (Debian) and Python cross-check packages that are absent.
-deps:
-	@missing=""; for p in $(APT_PACKAGES); do \
+# $(call apt_install,PACKAGES,FLAGS): apt-get install FLAGS of those PACKAGES not installed yet.
+define apt_install
+	@missing=""; for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:$$missing"; \
 	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $(2) $$missing; \
 	fi
+endef
+
+## Installs the system packages (Debian: Bullet, valgrind, fonts, Slurm for its tests) and the
+## Python cross-check packages that are absent.
+deps:
+	$(call apt_install,$(APT_PACKAGES),)
+	$(call apt_install,$(SLURM_PACKAGES),--no-install-recommends)
 	@python3 -c "import numpy, sklearn" 2>/dev/null || \
 	  (python3 -m pip install -q numpy scikit-learn 2>/dev/null && echo "installed numpy, scikit-learn") || \
 	  echo "note: numpy/scikit-learn unavailable; the Python cross-check tests will skip"

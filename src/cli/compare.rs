@@ -170,12 +170,12 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
         return compare_slurm::resubmit(dir, args);
     }
     let given = args.slurm.given();
-    if args.backend == Backend::Local {
-        if let Some(flag) = given.first().copied().or(args.dry_run.then_some("--dry-run")) {
-            return Err(CliError::Failed(format!(
-                "{flag} is a setting of the Slurm backend; add --backend slurm (or use it with --resubmit)"
-            )));
-        }
+    if args.backend == Backend::Local
+        && let Some(flag) = given.first().copied().or(args.dry_run.then_some("--dry-run"))
+    {
+        return Err(CliError::Failed(format!(
+            "{flag} is a setting of the Slurm backend; add --backend slurm (or use it with --resubmit)"
+        )));
     }
     let Some(path) = &args.config else { return Ok(()) };
     let text = super::train::read_config_file(path)?;

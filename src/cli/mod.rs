@@ -69,7 +69,7 @@ enum Command {
     Bench(bench::BenchCommand),
     /// Run algorithms x seeds in parallel or on Slurm; write summary.csv, summary.md and a Fig.
     /// 4-style PNG.
-    Compare(compare::CompareArgs),
+    Compare(Box<compare::CompareArgs>),
 }
 
 /// Where the config comes from, shared by `train` and `config`.

@@ -227,10 +227,11 @@ pub fn sweep_status(dir: &Path, scheduler: &dyn Scheduler) -> Result<SweepStatus
     // One `scontrol` per array job still needed, whatever its number of tasks.
     let mut jobs: BTreeMap<String, Option<Vec<TaskRecord>>> = BTreeMap::new();
     for (i, run) in runs.iter().enumerate() {
-        if let (_, Some(id)) = latest_job(&manifest, i) {
-            if !run.done() && !jobs.contains_key(id) {
-                jobs.insert(id.to_string(), scheduler.job(id)?);
-            }
+        if let (_, Some(id)) = latest_job(&manifest, i)
+            && !run.done()
+            && !jobs.contains_key(id)
+        {
+            jobs.insert(id.to_string(), scheduler.job(id)?);
         }
     }
     let mut cells = vec![];

@@ -101,10 +101,10 @@ impl SlurmConfig {
         for (i, line) in self.extra_sbatch.iter().enumerate() {
             check_extra(&format!("{}[{i}]", field("extra_sbatch")), line)?;
         }
-        if let Some(r) = &self.rsa {
-            if r.as_os_str().is_empty() || r.to_str().is_none_or(|s| s.contains(['\n', '\0'])) {
-                return Err(PluginError::invalid(field("rsa"), r.display(), "a path to the rsa binary"));
-            }
+        if let Some(r) = &self.rsa
+            && (r.as_os_str().is_empty() || r.to_str().is_none_or(|s| s.contains(['\n', '\0'])))
+        {
+            return Err(PluginError::invalid(field("rsa"), r.display(), "a path to the rsa binary"));
         }
         Ok(())
     }

@@ -348,11 +348,9 @@ pub fn resubmit(
     }
     scheduler.check()?;
     let mut cancelled = None;
-    if aggregation_queued {
-        if let Some(id) = &status.aggregation.job {
-            scheduler.cancel(id)?;
-            cancelled = Some(id.clone());
-        }
+    if aggregation_queued && let Some(id) = &status.aggregation.job {
+        scheduler.cancel(id)?;
+        cancelled = Some(id.clone());
     }
     let mut report = submit_cells(&dir, &mut m, &redo, active, scheduler)?;
     report.cancelled_aggregation = cancelled;
