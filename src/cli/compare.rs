@@ -132,7 +132,12 @@ impl SlurmArgs {
         if let Some(j) = jobs {
             cfg.max_parallel = j;
         }
-        cfg.extra_sbatch.extend(self.sbatch.iter().cloned());
+        for o in &self.sbatch {
+            // A --resubmit repeating the first submission's --sbatch adds nothing twice.
+            if !cfg.extra_sbatch.contains(o) {
+                cfg.extra_sbatch.push(o.clone());
+            }
+        }
         cfg.validate()?;
         Ok(cfg)
     }

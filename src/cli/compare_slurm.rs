@@ -5,7 +5,7 @@ use std::path::Path;
 
 use rsa::plugins::Registry;
 use rsa::plugins::compare::slurm::{
-    CellState, JobPhase, Slurm, SubmitReport, SweepManifest, SweepRequest, SweepStatus,
+    CellState, JobPhase, Scheduler as _, Slurm, SubmitReport, SweepManifest, SweepRequest, SweepStatus,
     resubmit as resubmit_sweep, sweep_status,
 };
 use rsa::plugins::compare::{CompareConfig, ComparePlan};
@@ -35,6 +35,8 @@ pub fn submit(
     if args.dry_run {
         return print_scripts(&req.dry_run(out)?);
     }
+    // Before --force deletes anything: without sbatch nothing could replace it.
+    Slurm.check()?;
     clear_earlier(plan, out, args.force)?;
     let report = req.submit(out, &Slurm)?;
     eprintln!(
