@@ -152,17 +152,9 @@ impl SweepRequest<'_> {
         }
         let dir = abs.canonicalize().map_err(|e| PluginError::sweep(&abs, e))?;
         check_sbatch_path("--out", &dir)?;
-        write_atomic(&dir, "compare.toml", self.compare_text.as_bytes())
-            .map_err(|e| PluginError::sweep(dir.join("compare.toml"), e))?;
+        write_file(&dir, "compare.toml", self.compare_text)?;
         for (c, r) in m.cells.iter().zip(&self.plan.runs) {
-            let p = dir.join(&c.config);
-            let (parent, name) = match (p.parent(), p.file_name().and_then(|n| n.to_str())) {
-                (Some(parent), Some(name)) => (parent.to_path_buf(), name.to_string()),
-                _ => return Err(PluginError::sweep(&p, "not a file path")),
-            };
-            std::fs::create_dir_all(&parent).map_err(|e| PluginError::sweep(&parent, e))?;
-            write_atomic(&parent, &name, r.config.to_toml()?.as_bytes())
-                .map_err(|e| PluginError::sweep(&p, e))?;
+            write_file(&dir, &c.config, &r.config.to_toml()?)?;
         }
         let ids: Vec<usize> = (0..m.cells.len()).collect();
         submit_cells(&dir, &mut m, &ids, vec![], scheduler)
@@ -187,12 +179,14 @@ fn context<'a>(m: &'a SweepManifest, dir: &'a Path) -> Result<ScriptContext<'a>,
     })
 }
 
-fn write_script(dir: &Path, rel: &str, text: &str) -> Result<(), PluginError> {
+/// Writes `dir/rel` atomically, creating its directory.
+fn write_file(dir: &Path, rel: &str, text: &str) -> Result<(), PluginError> {
     let p = dir.join(rel);
     let (parent, name) = match (p.parent(), p.file_name().and_then(|n| n.to_str())) {
         (Some(parent), Some(name)) => (parent.to_path_buf(), name.to_string()),
         _ => return Err(PluginError::sweep(&p, "not a file path")),
     };
+    std::fs::create_dir_all(&parent).map_err(|e| PluginError::sweep(&parent, e))?;
     write_atomic(&parent, &name, text.as_bytes()).map_err(|e| PluginError::sweep(&p, e))
 }
 
@@ -213,7 +207,7 @@ fn submit_cells(
     } else {
         let text = cells_script(&context(m, dir)?, &m.cells, ids, k);
         let rel = cells_path(k);
-        write_script(dir, &rel, &text)?;
+        write_file(dir, &rel, &text)?;
         report.scripts.push(BatchScript { path: rel.clone(), text });
         Some(rel)
     };
@@ -246,7 +240,7 @@ fn submit_cells(
     let dep = (!dependency.is_empty()).then(|| dependency.join(":"));
     let text = aggregate_script(&context(m, dir)?, dep.as_deref(), m.title.as_deref(), k);
     let rel = aggregate_path(k);
-    write_script(dir, &rel, &text)?;
+    write_file(dir, &rel, &text)?;
     report.scripts.push(BatchScript { path: rel.clone(), text });
     set_last(m, |s| s.aggregate_script = Some(rel.clone()));
     m.save(dir)?;
