@@ -1,7 +1,7 @@
 //! rsa-models: implementations of the rsa-core model traits.
 //!
 //! `linear`: faer-based exact models (logistic SIE, LSTD successor features, linear RND, feature
-//! maps). `neural`: burn MLPs (SAC, MLP SIE, MLP SF, RND). Nothing outside this crate names burn.
+//! maps). `neural`: MLPs on a host kernel over faer (SAC, MLP SIE, MLP SF, RND).
 
 pub mod linear;
 pub mod neural;

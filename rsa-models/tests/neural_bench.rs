@@ -1,7 +1,6 @@
 //! The SAC learner benchmark, run on demand (timing never asserts):
 //! `cargo test --release -p rsa-models --test neural_bench -- --ignored --nocapture`.
-//! Environment: `RSA_BENCH_THREADS` (default 1), `RSA_BENCH_UPDATES` (default 3000),
-//! `RSA_BENCH_REFERENCE` (default 1; 0 skips the interleaved burn-tensor reference update).
+//! Environment: `RSA_BENCH_THREADS` (default 1), `RSA_BENCH_UPDATES` (default 3000).
 
 /// Named `neural` so that `cargo test -p rsa-models neural` selects these tests.
 mod neural {
@@ -14,7 +13,6 @@ mod neural {
         let cfg = LearnerBenchConfig {
             threads: env("RSA_BENCH_THREADS", 1),
             updates: env("RSA_BENCH_UPDATES", 3000),
-            reference: env("RSA_BENCH_REFERENCE", 1) != 0,
             ..LearnerBenchConfig::default()
         };
         let report = bench_sac(cfg).expect("bench");
@@ -34,6 +32,5 @@ mod neural {
         assert_eq!(r.updates, 3);
         assert!(r.updates_per_sec > 0.0 && r.flops_per_update > 0.0 && r.peak_matmul_gflops > 0.0);
         assert!((r.share_of_peak - r.achieved_gflops / r.peak_matmul_gflops).abs() < 1e-9);
-        assert!(r.reference_updates_per_sec.is_some_and(|u| u > 0.0) && r.speedup_vs_reference.is_some());
     }
 }

@@ -142,9 +142,6 @@ pub struct LearnerArgs {
     /// which dead units' Adam moments would decay into subnormals).
     #[arg(long, default_value_t = 3000)]
     pub updates: usize,
-    /// Skip the interleaved burn-tensor reference update (its figures are then absent).
-    #[arg(long)]
-    pub no_reference: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -203,7 +200,6 @@ pub fn bench(registry: &Registry, cmd: &BenchCommand) -> Result<(), CliError> {
                 batch: a.batch,
                 threads: a.threads,
                 updates: a.updates,
-                reference: !a.no_reference,
                 ..Default::default()
             };
             let r = rsa::models::neural::bench::bench_sac(cfg)

@@ -2,7 +2,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::backend::T3;
 use super::simd::simd;
 
 /// A pointwise nonlinearity between hidden layers.
@@ -19,30 +18,6 @@ pub enum Activation {
 }
 
 impl Activation {
-    /// Applies the activation.
-    pub(crate) fn forward(self, x: T3) -> T3 {
-        match self {
-            // clamp_min is one vectorised pass; relu() goes through a (slower) mask fill on flex.
-            Activation::Relu => x.clamp_min(0.0),
-            Activation::Tanh => x.tanh(),
-            Activation::Identity => x,
-        }
-    }
-
-    /// Gradient with respect to the activation's input, given its output `y` and the upstream
-    /// gradient `dy` (every supported activation's derivative is a function of its output).
-    pub(crate) fn backward(self, y: &T3, dy: T3) -> T3 {
-        match self {
-            // 0/1 derivative from the output; comparisons and casts are vectorised on flex.
-            Activation::Relu => dy * y.clone().greater_elem(0.0).float(),
-            Activation::Tanh => {
-                let one_minus = y.clone().square().neg().add_scalar(1.0);
-                dy * one_minus
-            }
-            Activation::Identity => dy,
-        }
-    }
-
     /// Applies the activation in place (host buffers).
     pub(crate) fn forward_host(self, z: &mut [f32]) {
         match self {

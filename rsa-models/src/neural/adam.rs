@@ -1,13 +1,12 @@
-//! Adam (Kingma & Ba) on parameter tensors, with bias correction as in PyTorch.
+//! Adam (Kingma & Ba) on host parameter vectors, with bias correction as in PyTorch.
 
 use serde::{Deserialize, Serialize};
 
-use super::backend::{self, T3};
 use super::simd::simd;
 use rsa_core::ModelError;
 
-/// Adam's moments for one parameter list, kept in host memory: one fused pass per parameter
-/// updates `m`, `v` and the parameter (a dozen separate tensor ops otherwise).
+/// Adam's moments for one parameter list: one fused pass per parameter updates `m`, `v` and the
+/// parameter.
 #[derive(Clone)]
 pub(crate) struct Adam {
     lr: f32,
@@ -36,17 +35,8 @@ pub(crate) struct AdamStep {
 
 impl Adam {
     /// Zero moments shaped like `params`, betas (0.9, 0.999), eps 1e-8.
-    pub(crate) fn new(lr: f32, params: &[T3]) -> Self {
-        Self::with_sizes(lr, params.iter().map(|p| p.dims().iter().product()))
-    }
-
-    /// Zero moments for host parameter vectors (see [`Adam::new`]).
-    pub(crate) fn new_host(lr: f32, params: &[Vec<f32>]) -> Self {
-        Self::with_sizes(lr, params.iter().map(Vec::len))
-    }
-
-    fn with_sizes(lr: f32, sizes: impl Iterator<Item = usize>) -> Self {
-        let zeros: Vec<Vec<f32>> = sizes.map(|n| vec![0.0; n]).collect();
+    pub(crate) fn new(lr: f32, params: &[Vec<f32>]) -> Self {
+        let zeros: Vec<Vec<f32>> = params.iter().map(|p| vec![0.0; p.len()]).collect();
         Self { lr, beta1: 0.9, beta2: 0.999, eps: 1e-8, t: 0, m: zeros.clone(), v: zeros }
     }
 
@@ -96,14 +86,15 @@ impl Adam {
         *p -= step * *m / (v.sqrt() + eps_hat);
     }
 
-    /// Starts one step on host parameters: advances the step count; then call
+    /// Starts one step: advances the step count; then call
     /// [`Adam::update_param`] once per parameter (in any order, e.g. as each gradient is ready).
     pub(crate) fn begin_step(&mut self) -> AdamStep {
         let (step, eps_hat) = self.tick();
         AdamStep { step, eps_hat }
     }
 
-    /// Updates parameter `i` in place with gradient `g` (see [`Adam::step`]); with `target`, also
+    /// Updates parameter `i` in place with gradient `g`, `p -= lr m_hat / (sqrt(v_hat) + eps)`
+    /// (PyTorch's bias correction, moments flushed as in [`Adam::element`]); with `target`, also
     /// Polyak-averages it towards the new values, `target <- (1 - tau) target + tau p`, in the
     /// same pass (the parameter is read once).
     #[track_caller]
@@ -136,22 +127,6 @@ impl Adam {
         }
     }
 
-    /// One step `params -= lr * m_hat / (sqrt(v_hat) + eps)` (PyTorch's bias correction).
-    #[track_caller]
-    pub(crate) fn step(&mut self, params: &mut [T3], grads: Vec<T3>) {
-        assert_eq!(params.len(), grads.len(), "adam: one gradient per parameter");
-        let s = self.tick();
-        let b = (self.beta1, self.beta2);
-        for (i, g) in grads.into_iter().enumerate() {
-            let shape = params[i].dims();
-            let g = g.into_data();
-            let Ok(g) = g.as_slice::<f32>() else { continue };
-            let mut p = backend::to_vec(&params[i]);
-            Self::apply(b, s, &mut p, g, &mut self.m[i], &mut self.v[i]);
-            params[i] = backend::tensor_from_vec(p, shape);
-        }
-    }
-
     /// The moments as plain vectors.
     pub(crate) fn state(&self) -> AdamState {
         AdamState { t: self.t, m: self.m.clone(), v: self.v.clone() }
@@ -178,7 +153,7 @@ mod tests {
 
     #[test]
     fn a_gradient_that_stops_leaves_zero_moments_never_subnormal_ones() {
-        let mut adam = Adam::new_host(1e-3, &[vec![0.0; 3]]);
+        let mut adam = Adam::new(1e-3, &[vec![0.0; 3]]);
         let mut p = vec![0.5f32; 3];
         let g_on = [1e-3f32, -2.0, 0.0];
         for t in 0..3000 {

@@ -1,15 +1,14 @@
-//! `bench_sac`: SAC updates per second next to the machine's peak matmul rate and the burn-tensor
-//! reference update, all measured in the same process with the same thread budget.
+//! `bench_sac`: SAC updates per second next to the machine's peak matmul rate, both measured in the
+//! same process with the same thread budget.
 
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::backend::{self, Threads};
 use super::matmul::{Op, matmul};
 use super::mlp::MlpConfig;
 use super::sac::SacConfig;
-use super::sac::reference::ReferenceSac;
+use super::threads::Threads;
 use rsa_core::{Learner, ModelError, TransitionBatch, TransitionDims};
 
 /// What to benchmark.
@@ -34,9 +33,6 @@ pub struct LearnerBenchConfig {
     pub updates: usize,
     /// Seed (default: 0).
     pub seed: u64,
-    /// Also time the burn-tensor reference update, interleaved with the host updates in 5 rounds
-    /// so that both see the same machine load (default: true).
-    pub reference: bool,
 }
 
 impl Default for LearnerBenchConfig {
@@ -51,7 +47,6 @@ impl Default for LearnerBenchConfig {
             warmup: 30,
             updates: 3000,
             seed: 0,
-            reference: true,
         }
     }
 }
@@ -80,8 +75,6 @@ pub struct LearnerBenchReport {
     /// Best square-matmul rate of this machine in this run, same thread budget, through the faer
     /// kernel the update uses (GFLOP/s).
     pub peak_matmul_gflops: f64,
-    /// The same through burn-flex's matmul (the `gemm` crate), for comparison (GFLOP/s).
-    pub peak_burn_matmul_gflops: f64,
     /// Size `n` of the `n x n x n` matmul that reached the peak.
     pub peak_matmul_size: usize,
     /// `achieved_gflops / peak_matmul_gflops`.
@@ -89,13 +82,6 @@ pub struct LearnerBenchReport {
     /// Updates per second of process CPU time (user + system, from `/proc/self/stat`; Linux only).
     /// Robust to other processes sharing the cores, unlike `updates_per_sec`.
     pub updates_per_cpu_sec: Option<f64>,
-    /// Updates per second of the burn-tensor reference update, interleaved with the timed updates.
-    pub reference_updates_per_sec: Option<f64>,
-    /// Updates per CPU-second of the reference update.
-    pub reference_updates_per_cpu_sec: Option<f64>,
-    /// `updates_per_cpu_sec / reference_updates_per_cpu_sec` (wall-clock ratio if CPU time is
-    /// unavailable).
-    pub speedup_vs_reference: Option<f64>,
 }
 
 /// Process CPU time (user + system) in seconds, from `/proc/self/stat` (Linux), else `None`.
@@ -113,15 +99,6 @@ fn process_cpu_seconds() -> Option<f64> {
 pub fn peak_matmul_gflops(threads: &Threads, sizes: &[usize]) -> (f64, usize) {
     let par = threads.par();
     best_rate(threads, sizes, &mut |n, a, b, c| matmul(c, a, Op::N, b, Op::N, [n, n, n], false, par))
-}
-
-/// As [`peak_matmul_gflops`] through burn-flex's matmul (the `gemm` crate).
-pub fn peak_burn_matmul_gflops(threads: &Threads, sizes: &[usize]) -> (f64, usize) {
-    best_rate(threads, sizes, &mut |n, a, b, c| {
-        let ta = backend::tensor(a, [1, n, n]);
-        let tb = backend::tensor(b, [1, n, n]);
-        backend::copy_to(ta.matmul(tb), c);
-    })
 }
 
 /// A square product `f(n, a, b, c)`: `c = a b`, all `n x n`.
@@ -198,45 +175,17 @@ pub fn bench_sac(cfg: LearnerBenchConfig) -> Result<LearnerBenchReport, ModelErr
     for i in 0..cfg.warmup {
         sac.update(&batches[i % batches.len()])?;
     }
-    let mut reference = if cfg.reference { Some(ReferenceSac::from_sac(&sac)?) } else { None };
-    if let Some(r) = reference.as_mut() {
-        for i in 0..cfg.warmup.min(5) {
-            r.update(&batches[i % batches.len()])?;
+    let (secs, cpu) = timed(&mut || {
+        for i in 0..cfg.updates {
+            sac.update(&batches[i % batches.len()])?;
         }
-    }
-    let rounds = if reference.is_some() { 5.min(cfg.updates.max(1)) } else { 1 };
-    let (mut secs, mut cpu, mut ref_secs, mut ref_cpu) = (0.0, Some(0.0), 0.0, Some(0.0));
-    let add = |acc: &mut Option<f64>, x: Option<f64>| *acc = acc.zip(x).map(|(a, b)| a + b);
-    let mut done = 0;
-    for round in 0..rounds {
-        let count = (cfg.updates * (round + 1)) / rounds - done;
-        let (s, c) = timed(&mut || {
-            for i in done..done + count {
-                sac.update(&batches[i % batches.len()])?;
-            }
-            Ok(())
-        })?;
-        secs += s;
-        add(&mut cpu, c);
-        if let Some(r) = reference.as_mut() {
-            let (s, c) = timed(&mut || {
-                for i in done..done + count {
-                    r.update(&batches[i % batches.len()])?;
-                }
-                Ok(())
-            })?;
-            ref_secs += s;
-            add(&mut ref_cpu, c);
-        }
-        done += count;
-    }
+        Ok(())
+    })?;
     let threads = Threads::new(cfg.threads)?;
     let sizes = [256, 512, 1024];
     let (peak, peak_n) = peak_matmul_gflops(&threads, &sizes);
-    let (peak_burn, _) = peak_burn_matmul_gflops(&threads, &sizes);
     let flops = 2.0 * sac.macs_per_update(cfg.batch) as f64;
     let ups = cfg.updates as f64 / secs;
-    let per_sec = |c: Option<f64>| c.filter(|c| *c > 0.0).map(|c| cfg.updates as f64 / c);
     let achieved = flops * ups / 1e9;
     Ok(LearnerBenchReport {
         algo: "sac".into(),
@@ -249,15 +198,8 @@ pub fn bench_sac(cfg: LearnerBenchConfig) -> Result<LearnerBenchReport, ModelErr
         flops_per_update: flops,
         achieved_gflops: achieved,
         peak_matmul_gflops: peak,
-        peak_burn_matmul_gflops: peak_burn,
         peak_matmul_size: peak_n,
         share_of_peak: if peak > 0.0 { achieved / peak } else { 0.0 },
-        updates_per_cpu_sec: per_sec(cpu),
-        reference_updates_per_sec: reference.as_ref().map(|_| cfg.updates as f64 / ref_secs),
-        reference_updates_per_cpu_sec: reference.as_ref().and_then(|_| per_sec(ref_cpu)),
-        speedup_vs_reference: reference.as_ref().map(|_| match (cpu, ref_cpu) {
-            (Some(c), Some(rc)) if c > 0.0 && rc > 0.0 => rc / c,
-            _ => ref_secs / secs,
-        }),
+        updates_per_cpu_sec: cpu.filter(|c| *c > 0.0).map(|c| cfg.updates as f64 / c),
     })
 }

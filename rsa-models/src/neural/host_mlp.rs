@@ -1,8 +1,9 @@
 //! `HostMlp`: an ensemble of `K` MLPs in host memory with the hand-written backward pass on faer
-//! matmuls, every intermediate in a reusable [`HostTrace`] (no allocation once warm): SAC's hot path.
+//! matmuls, every intermediate in a reusable [`HostTrace`] (no allocation once warm): the network
+//! of SAC, the MLP SIE, the MLP SF and RND.
 //!
-//! Same parameters, order and layout as the burn [`super::mlp::Mlp`] (`[K, in, out]` weights,
-//! `[K, 1, out]` biases, layer-norm gains and biases), so checkpoints are interchangeable.
+//! Parameters as [`MlpState`] lays them out (`[K, in, out]` weights, `[K, 1, out]` biases,
+//! layer-norm gains and biases), the checkpoint format of every neural model.
 
 use faer::Par;
 
@@ -91,10 +92,10 @@ fn layer_norm_backward_row(row: &mut [f32], x_hat: &[f32], gain: &[f32], inv_std
 }
 
 impl MlpConfig {
-    /// Builds `ensemble` host networks `input -> hidden.. -> output` from the same draws as
-    /// [`MlpConfig::init`].
+    /// Builds `ensemble` host networks `input -> hidden.. -> output`, weights drawn from `rng`
+    /// ([`MlpConfig::draw`]).
     pub(crate) fn init_host(&self, input: usize, output: usize, ensemble: usize, rng: &mut Rng) -> HostMlp {
-        let drawn = self.draw(input, output, ensemble, 1.0, rng);
+        let drawn = self.draw(input, output, ensemble, rng);
         let mut offsets = Vec::with_capacity(drawn.layers.len());
         let mut p = 0;
         for l in &drawn.layers {
@@ -411,7 +412,7 @@ impl HostMlp {
         MlpState { values: self.params.clone() }
     }
 
-    /// Restores [`HostMlp::state`] (or a burn [`super::mlp::Mlp`]'s) of an identically shaped network.
+    /// Restores [`HostMlp::state`] of an identically shaped network.
     pub(crate) fn load(&mut self, state: &MlpState) -> Result<(), ModelError> {
         if state.values.len() != self.params.len() {
             return Err(ModelError::Checkpoint(format!(
@@ -439,7 +440,6 @@ impl HostMlp {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::neural::backend;
 
     /// `L = sum(y * c)` for fixed `c`, in f64.
     fn loss(mlp: &HostMlp, x: &[f32], k_in: usize, n: usize, c: &[f32]) -> f64 {
@@ -533,37 +533,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn matches_the_burn_mlp_forward_and_backward() {
-        let cfg = MlpConfig::new(vec![16, 8]).with_layer_norm(true);
-        let (n, din, dout, kk) = (6, 4, 3, 2);
-        let mut host = cfg.init_host(din, dout, kk, &mut rsa_core::stream(3, "same"));
-        let burn = cfg.init(din, dout, kk, &mut rsa_core::stream(3, "same"));
-        assert_eq!(host.state(), burn.state(), "same draws");
-        let x: Vec<f32> = (0..n * din).map(|i| (i as f32 * 0.3).sin()).collect();
-        let dy: Vec<f32> = (0..kk * n * dout).map(|i| (i as f32 * 0.7).cos()).collect();
-        let mut tr = HostTrace::default();
-        let y = host.forward(&x, 1, n, &mut tr, Par::Seq).to_vec();
-        let mut grads = host.zeros_like();
-        let mut dx = vec![0.0; n * din];
-        host.backward(&mut tr, &dy, Some(&mut grads), Some(&mut dx), Par::Seq, None);
-        let (yb, cache) = burn.forward(backend::tensor(&x, [1, n, din]), true);
-        let (gb, dxb) = burn.backward(cache.expect("cache"), backend::tensor(&dy, [kk, n, dout]), true, true);
-        let near = |a: &[f32], b: &[f32], what: &str| {
-            assert_eq!(a.len(), b.len(), "{what}: lengths");
-            for (u, v) in a.iter().zip(b) {
-                assert!((u - v).abs() <= 1e-5 * (1.0 + v.abs()), "{what}: {u} vs {v}");
-            }
-        };
-        near(&y, &backend::to_vec(&yb), "output");
-        for (p, (h, b)) in grads.iter().zip(&gb).enumerate() {
-            near(h, &backend::to_vec(b), &format!("grad {p}"));
-        }
-        // burn returns one input gradient per network; the shared input's is their sum.
-        let dxb = backend::to_vec(&dxb.expect("dx"));
-        let summed: Vec<f32> = (0..n * din).map(|i| dxb[i] + dxb[n * din + i]).collect();
-        near(&dx, &summed, "dx");
     }
 }

@@ -3,10 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
+use faer::Par;
+
 use super::adam::{Adam, AdamState};
-use super::backend::{self, T3, Threads};
 use super::config_error::config_error as bad;
-use super::mlp::{Mlp, MlpConfig, MlpState};
+use super::host_mlp::{HostMlp, HostTrace};
+use super::mlp::{MlpConfig, MlpState};
+use super::threads::Threads;
 use rsa_core::{Checkpoint, Explorer, ModelError, Stats};
 
 /// Configuration of [`Rnd`].
@@ -21,7 +24,7 @@ pub struct RndConfig {
     pub embedding: usize,
     /// Adam learning rate of the predictor (default: 1e-3).
     pub lr: f32,
-    /// Threads for the tensor operations; 0 = rayon's global pool (default: 1).
+    /// Threads for the matrix products; 0 = rayon's global pool (default: 1).
     pub threads: usize,
 }
 
@@ -58,11 +61,16 @@ impl RndConfig {
             return Err(bad("rnd input_dim", input_dim, "must be at least 1"));
         }
         let target =
-            self.target.init(input_dim, self.embedding, 1, &mut rsa_core::stream(seed, "rnd/target"));
-        let predictor =
-            self.predictor.init(input_dim, self.embedding, 1, &mut rsa_core::stream(seed, "rnd/predictor"));
+            self.target.init_host(input_dim, self.embedding, 1, &mut rsa_core::stream(seed, "rnd/target"));
+        let predictor = self.predictor.init_host(
+            input_dim,
+            self.embedding,
+            1,
+            &mut rsa_core::stream(seed, "rnd/predictor"),
+        );
         Ok(Rnd {
             opt: Adam::new(self.lr, predictor.params()),
+            scratch: Box::new(Scratch { grads: predictor.zeros_like(), ..Scratch::default() }),
             target,
             predictor,
             input_dim,
@@ -105,12 +113,25 @@ impl RunningMoments {
 #[derive(Clone)]
 pub struct Rnd {
     cfg: RndConfig,
-    target: Mlp,
-    predictor: Mlp,
+    target: HostMlp,
+    predictor: HostMlp,
     opt: Adam,
     input_dim: usize,
     stats: RunningMoments,
     threads: Threads,
+    scratch: Box<Scratch>,
+}
+
+/// The buffers of `update` and `bonus`, sized on first use.
+#[derive(Clone, Default)]
+struct Scratch {
+    /// Per-row errors, `[n]`.
+    err: Vec<f32>,
+    /// `f_hat(s) - f(s)`, then `dL/df_hat`, `[n, embedding]`.
+    diff: Vec<f32>,
+    trace: HostTrace,
+    target_trace: HostTrace,
+    grads: Vec<Vec<f32>>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -127,14 +148,16 @@ impl Rnd {
         &self.cfg
     }
 
-    /// Per-row squared prediction error `||f(s) - f_hat(s)||^2 / embedding` and the residual.
-    fn error(&self, states: &[f32], n: usize, keep: bool) -> (T3, T3, Option<super::mlp::MlpCache>) {
-        let x = backend::tensor(states, [1, n, self.input_dim]);
-        let (f, _) = self.target.forward(x.clone(), false);
-        let (f_hat, cache) = self.predictor.forward(x, keep);
-        let diff = f_hat - f;
-        let err = diff.clone().square().mean_dim(2);
-        (err, diff, cache)
+    /// Per-row squared prediction error `||f(s) - f_hat(s)||^2 / embedding` into `w.err`, the
+    /// residual `f_hat(s) - f(s)` into `w.diff`; the predictor's forward pass stays in `w.trace`.
+    fn error(target: &HostMlp, predictor: &HostMlp, states: &[f32], n: usize, w: &mut Scratch, par: Par) {
+        let f = target.forward(states, 1, n, &mut w.target_trace, par);
+        let f_hat = predictor.forward(states, 1, n, &mut w.trace, par);
+        w.diff.clear();
+        w.diff.extend(f_hat.iter().zip(f).map(|(a, b)| a - b));
+        let e = w.diff.len() / n.max(1);
+        w.err.clear();
+        w.err.extend(w.diff.chunks_exact(e).map(|r| r.iter().map(|d| d * d).sum::<f32>() / e as f32));
     }
 }
 
@@ -151,10 +174,10 @@ impl Explorer for Rnd {
             return;
         }
         let std = self.stats.std() as f32;
-        let this = &*self;
-        this.threads.run(|| {
-            let (err, _, _) = this.error(states, n, false);
-            backend::copy_to(err.div_scalar(std), out);
+        let (target, predictor, w) = (&self.target, &self.predictor, &mut *self.scratch);
+        self.threads.run_par(|par| {
+            Self::error(target, predictor, states, n, w, par);
+            out.iter_mut().zip(&w.err).for_each(|(o, e)| *o = e / std);
         });
     }
 
@@ -172,18 +195,26 @@ impl Explorer for Rnd {
                 value: f64::from(states[i]),
             });
         }
-        let threads = self.threads.clone();
-        threads.run(|| {
-            let (err, diff, cache) = self.error(states, n, true);
-            let cache = cache.ok_or(ModelError::Backend("rnd cache missing".into()))?;
-            let errs = backend::to_vec(&err);
-            self.stats.push_batch(&errs);
-            let loss = errs.iter().map(|&e| f64::from(e)).sum::<f64>() / n as f64;
+        let denom = (n * self.cfg.embedding) as f32;
+        let (target, predictor, opt, w) =
+            (&self.target, &mut self.predictor, &mut self.opt, &mut *self.scratch);
+        let stats = &mut self.stats;
+        self.threads.run_par(|par| {
+            Self::error(target, predictor, states, n, w, par);
+            stats.push_batch(&w.err);
+            let loss = w.err.iter().map(|&e| f64::from(e)).sum::<f64>() / n as f64;
             // L = mean_b mean_k diff^2 / 2 -> dL/dpred = diff / (n * embedding).
-            let dy = diff.div_scalar((n * self.cfg.embedding) as f32);
-            let (grads, _) = self.predictor.backward(cache, dy, true, false);
-            self.opt.step(self.predictor.params_mut(), grads);
-            Ok(Stats::new().with("losses/rnd", loss).with("charts/rnd_error_std", self.stats.std()))
+            w.diff.iter_mut().for_each(|d| *d /= denom);
+            let step = opt.begin_step();
+            predictor.backward(
+                &mut w.trace,
+                &w.diff,
+                Some(&mut w.grads),
+                None,
+                par,
+                Some(&mut |i, p, g| opt.update_param(step, i, p, g, None)),
+            );
+            Ok(Stats::new().with("losses/rnd", loss).with("charts/rnd_error_std", stats.std()))
         })
     }
 }

@@ -4,10 +4,11 @@
 use serde::{Deserialize, Serialize};
 
 use super::adam::{Adam, AdamState};
-use super::backend::{self, Threads};
 use super::config_error::config_error as bad;
-use super::mlp::{Mlp, MlpConfig, MlpState};
+use super::host_mlp::{HostMlp, HostTrace};
+use super::mlp::{MlpConfig, MlpState};
 use super::sie::concat2;
+use super::threads::Threads;
 use rsa_core::{Checkpoint, DataRequest, ModelError, SfBatch, Stats, SuccessorFeatures};
 
 /// Configuration of [`MlpSf`].
@@ -24,7 +25,7 @@ pub struct MlpSfConfig {
     pub tau: f32,
     /// Minibatch size asked for at each update (default: 256).
     pub batch_size: usize,
-    /// Threads for the tensor operations; 0 = rayon's global pool (default: 1).
+    /// Threads for the matrix products; 0 = rayon's global pool (default: 1).
     pub threads: usize,
 }
 
@@ -60,16 +61,16 @@ impl MlpSfConfig {
             return Err(bad("sf dims", state_dim + action_dim, "state_dim + action_dim must be at least 1"));
         }
         let mut rng = rsa_core::stream(seed, "sf/init");
-        let net = self.net.init(state_dim + action_dim, 1, 1, &mut rng);
+        let net = self.net.init_host(state_dim + action_dim, 1, 1, &mut rng);
         Ok(MlpSf {
             opt: Adam::new(self.lr, net.params()),
+            scratch: Box::new(Scratch { grads: net.zeros_like(), ..Scratch::default() }),
             target: net.clone(),
             net,
             state_dim,
             action_dim,
             threads: Threads::new(self.threads)?,
             cfg: self.clone(),
-            scratch: Vec::new(),
         })
     }
 }
@@ -78,13 +79,27 @@ impl MlpSfConfig {
 #[derive(Clone)]
 pub struct MlpSf {
     cfg: MlpSfConfig,
-    net: Mlp,
-    target: Mlp,
+    net: HostMlp,
+    target: HostMlp,
     opt: Adam,
     state_dim: usize,
     action_dim: usize,
     threads: Threads,
-    scratch: Vec<f32>,
+    scratch: Box<Scratch>,
+}
+
+/// The buffers of `update` and `predict`, sized on first use.
+#[derive(Clone, Default)]
+struct Scratch {
+    /// `[s, a]` rows, `[n, S + A]`.
+    x: Vec<f32>,
+    /// `[s', a']` rows, `[n, S + A]`.
+    x_next: Vec<f32>,
+    /// TD errors, then `dL/dpsi`, `[n]`.
+    td: Vec<f32>,
+    trace: HostTrace,
+    target_trace: HostTrace,
+    grads: Vec<Vec<f32>>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -117,10 +132,9 @@ impl SuccessorFeatures for MlpSf {
         if n == 0 {
             return;
         }
-        concat2(states, sd, actions, ad, n, &mut self.scratch);
-        let x = backend::tensor(&self.scratch, [1, n, sd + ad]);
-        let net = &self.net;
-        self.threads.run(|| backend::copy_to(net.forward(x, false).0, out));
+        let (net, w) = (&self.net, &mut *self.scratch);
+        concat2(states, sd, actions, ad, n, &mut w.x);
+        self.threads.run_par(|par| out.copy_from_slice(net.forward(&w.x, 1, n, &mut w.trace, par)));
     }
 
     #[track_caller]
@@ -142,23 +156,36 @@ impl SuccessorFeatures for MlpSf {
                 value: f64::from(b.phi[i]),
             });
         }
-        concat2(b.states, sd, b.actions, ad, n, &mut self.scratch);
-        let x = backend::tensor(&self.scratch, [1, n, sd + ad]);
-        concat2(b.next_states, sd, b.next_actions, ad, n, &mut self.scratch);
-        let x_next = backend::tensor(&self.scratch, [1, n, sd + ad]);
-        let phi = backend::tensor(b.phi, [1, n, 1]);
-        let not_done = backend::tensor(b.dones, [1, n, 1]).neg().add_scalar(1.0);
-        let threads = self.threads.clone();
-        threads.run(|| {
-            let (psi_next, _) = self.target.forward(x_next, false);
-            let y = phi + not_done * psi_next.mul_scalar(self.cfg.gamma);
-            let (psi, cache) = self.net.forward(x, true);
-            let cache = cache.ok_or(ModelError::Backend("sf cache missing".into()))?;
-            let td = psi - y;
-            let loss = td.clone().square().mean().into_scalar::<f32>() * 0.5;
-            let (grads, _) = self.net.backward(cache, td.div_scalar(n as f32), true, false);
-            self.opt.step(self.net.params_mut(), grads);
-            self.target.soft_update(&self.net, self.cfg.tau);
+        let (gamma, tau) = (self.cfg.gamma, self.cfg.tau);
+        let (net, target, opt, w) = (&mut self.net, &mut self.target, &mut self.opt, &mut *self.scratch);
+        concat2(b.states, sd, b.actions, ad, n, &mut w.x);
+        concat2(b.next_states, sd, b.next_actions, ad, n, &mut w.x_next);
+        self.threads.run_par(|par| {
+            // TD(0) target y = phi + gamma (1 - d) psi_target(s', a'), then td = psi(s, a) - y.
+            let psi_next = target.forward(&w.x_next, 1, n, &mut w.target_trace, par);
+            w.td.clear();
+            w.td.extend((0..n).map(|i| b.phi[i] + (1.0 - b.dones[i]) * (psi_next[i] * gamma)));
+            let psi = net.forward(&w.x, 1, n, &mut w.trace, par);
+            let mut sq = 0.0f64;
+            for (td, &p) in w.td.iter_mut().zip(psi) {
+                let d = p - *td;
+                sq += f64::from(d) * f64::from(d);
+                *td = d / n as f32;
+            }
+            let loss = (0.5 * sq / n as f64) as f32;
+            // Adam runs layer by layer inside the backward pass; the target's Polyak step
+            // `target <- (1 - tau) target + tau psi` shares that pass (the target is not read again).
+            let step = opt.begin_step();
+            net.backward(
+                &mut w.trace,
+                &w.td,
+                Some(&mut w.grads),
+                None,
+                par,
+                Some(&mut |i, p, g| {
+                    opt.update_param(step, i, p, g, Some((&mut target.params_mut()[i], tau)))
+                }),
+            );
             if !loss.is_finite() {
                 return Err(ModelError::NonFinite { what: "sf TD loss", index: 0, value: f64::from(loss) });
             }

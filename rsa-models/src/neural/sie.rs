@@ -4,10 +4,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::adam::{Adam, AdamState};
-use super::backend::{self, Threads};
 use super::config_error::config_error as bad;
-use super::mlp::{Mlp, MlpConfig, MlpState};
-use burn::tensor::activation;
+use super::host_mlp::{HostMlp, HostTrace};
+use super::mlp::{MlpConfig, MlpState};
+use super::threads::Threads;
 use rsa_core::{Checkpoint, DataRequest, ModelError, PairBatch, ReachabilityEstimator, Stats};
 
 /// Configuration of [`MlpSie`].
@@ -20,7 +20,7 @@ pub struct MlpSieConfig {
     pub lr: f32,
     /// Minibatch size asked for at each `fit` (default: 256).
     pub batch_size: usize,
-    /// Threads for the tensor operations; 0 = rayon's global pool (default: 1).
+    /// Threads for the matrix products; 0 = rayon's global pool (default: 1).
     pub threads: usize,
 }
 
@@ -50,15 +50,15 @@ impl MlpSieConfig {
             return Err(bad("sie dims", state_dim + goal_dim, "state_dim + goal_dim must be at least 1"));
         }
         let mut rng = rsa_core::stream(seed, "sie/init");
-        let net = self.net.init(state_dim + goal_dim, 1, 1, &mut rng);
+        let net = self.net.init_host(state_dim + goal_dim, 1, 1, &mut rng);
         Ok(MlpSie {
             opt: Adam::new(self.lr, net.params()),
+            scratch: Box::new(Scratch { grads: net.zeros_like(), ..Scratch::default() }),
             net,
             state_dim,
             goal_dim,
             threads: Threads::new(self.threads)?,
             cfg: self.clone(),
-            scratch: Vec::new(),
         })
     }
 }
@@ -67,12 +67,38 @@ impl MlpSieConfig {
 #[derive(Clone)]
 pub struct MlpSie {
     cfg: MlpSieConfig,
-    net: Mlp,
+    net: HostMlp,
     opt: Adam,
     state_dim: usize,
     goal_dim: usize,
     threads: Threads,
-    scratch: Vec<f32>,
+    scratch: Box<Scratch>,
+}
+
+/// The buffers of `fit` and `predict`, sized on first use.
+#[derive(Clone, Default)]
+struct Scratch {
+    /// `[s, g]` rows, `[n, S + G]`.
+    x: Vec<f32>,
+    /// `dL/dz`, `[n]`.
+    dz: Vec<f32>,
+    trace: HostTrace,
+    grads: Vec<Vec<f32>>,
+}
+
+/// `1 / (1 + e^-z)`, without overflow for either sign.
+fn sigmoid(z: f32) -> f32 {
+    if z >= 0.0 {
+        1.0 / (1.0 + (-z).exp())
+    } else {
+        let e = z.exp();
+        e / (1.0 + e)
+    }
+}
+
+/// `ln(1 + e^z)`, without overflow for either sign.
+fn softplus(z: f32) -> f32 {
+    z.max(0.0) + (-z.abs()).exp().ln_1p()
 }
 
 #[derive(Serialize, Deserialize)]
@@ -113,12 +139,11 @@ impl ReachabilityEstimator for MlpSie {
         if n == 0 {
             return;
         }
-        concat2(states, sd, goals, gd, n, &mut self.scratch);
-        let x = backend::tensor(&self.scratch, [1, n, sd + gd]);
-        let net = &self.net;
-        self.threads.run(|| {
-            let (z, _) = net.forward(x, false);
-            backend::copy_to(activation::sigmoid(z), out);
+        let (net, w) = (&self.net, &mut *self.scratch);
+        concat2(states, sd, goals, gd, n, &mut w.x);
+        self.threads.run_par(|par| {
+            let z = net.forward(&w.x, 1, n, &mut w.trace, par);
+            out.iter_mut().zip(z).for_each(|(o, &z)| *o = sigmoid(z));
         });
     }
 
@@ -138,19 +163,27 @@ impl ReachabilityEstimator for MlpSie {
                 value: f64::from(data.labels[i]),
             });
         }
-        concat2(data.states, sd, data.goals, gd, n, &mut self.scratch);
-        let x = backend::tensor(&self.scratch, [1, n, sd + gd]);
-        let e = backend::tensor(data.labels, [1, n, 1]);
-        let threads = self.threads.clone();
-        threads.run(|| {
-            let (z, cache) = self.net.forward(x, true);
-            let cache = cache.ok_or(ModelError::Backend("sie cache missing".into()))?;
+        let (net, opt, w) = (&mut self.net, &mut self.opt, &mut *self.scratch);
+        concat2(data.states, sd, data.goals, gd, n, &mut w.x);
+        self.threads.run_par(|par| {
+            let z = net.forward(&w.x, 1, n, &mut w.trace, par);
             // BCE with logits: softplus(z) - e z; d/dz = sigmoid(z) - e.
-            let loss =
-                (activation::softplus(z.clone(), 1.0) - z.clone() * e.clone()).mean().into_scalar::<f32>();
-            let dz = (activation::sigmoid(z) - e).div_scalar(n as f32);
-            let (grads, _) = self.net.backward(cache, dz, true, false);
-            self.opt.step(self.net.params_mut(), grads);
+            let mut sum = 0.0f64;
+            w.dz.clear();
+            for (&z, &e) in z.iter().zip(data.labels) {
+                sum += f64::from(softplus(z) - z * e);
+                w.dz.push((sigmoid(z) - e) / n as f32);
+            }
+            let loss = (sum / n as f64) as f32;
+            let step = opt.begin_step();
+            net.backward(
+                &mut w.trace,
+                &w.dz,
+                Some(&mut w.grads),
+                None,
+                par,
+                Some(&mut |i, p, g| opt.update_param(step, i, p, g, None)),
+            );
             if !loss.is_finite() {
                 return Err(ModelError::NonFinite { what: "sie loss", index: 0, value: f64::from(loss) });
             }

@@ -1,4 +1,4 @@
-//! Built-ins of rsa-models' neural (burn) family.
+//! Built-ins of rsa-models' neural family (host MLP kernel: SAC, MLP SIE, MLP SF, RND).
 
 use rsa_models::neural::{MlpSfConfig, MlpSieConfig, RndConfig, SacConfig};
 

@@ -9,9 +9,9 @@ use super::config::{SacConfig, Temperature};
 use super::scalar_adam::ScalarAdam;
 use super::squash::Squashed;
 use crate::neural::adam::{Adam, AdamState};
-use crate::neural::backend::Threads;
 use crate::neural::host_mlp::{HostMlp, HostTrace};
 use crate::neural::mlp::MlpState;
+use crate::neural::threads::Threads;
 use rsa_core::{ActMode, Checkpoint, Learner, ModelError, Policy, Rng, Stats, TransitionBatch};
 
 /// Up to this many rows, acting runs on the calling thread without parallelism (one env step's
@@ -94,21 +94,6 @@ struct SacState {
     updates: u64,
 }
 
-/// What [`super::reference::ReferenceSac`] copies from a learner.
-pub(crate) struct ReferenceParts<'a> {
-    pub(crate) cfg: &'a SacConfig,
-    pub(crate) dims: (usize, usize, usize),
-    pub(crate) actor: MlpState,
-    pub(crate) critic: MlpState,
-    pub(crate) critic_target: MlpState,
-    pub(crate) actor_opt: AdamState,
-    pub(crate) critic_opt: AdamState,
-    pub(crate) log_alpha: f32,
-    pub(crate) alpha_adam: ScalarAdam,
-    pub(crate) target_entropy: f32,
-    pub(crate) rng: Rng,
-}
-
 impl Sac {
     pub(crate) fn new(
         cfg: SacConfig,
@@ -135,8 +120,8 @@ impl Sac {
             ..Scratch::default()
         });
         Ok(Self {
-            actor_opt: Adam::new_host(cfg.actor_lr, actor.params()),
-            critic_opt: Adam::new_host(cfg.critic_lr, critic.params()),
+            actor_opt: Adam::new(cfg.actor_lr, actor.params()),
+            critic_opt: Adam::new(cfg.critic_lr, critic.params()),
             actor,
             critic,
             critic_target,
@@ -182,31 +167,8 @@ impl Sac {
         self.updates
     }
 
-    /// The parts a reference copy needs.
-    pub(crate) fn reference_parts(&self) -> ReferenceParts<'_> {
-        ReferenceParts {
-            cfg: &self.cfg,
-            dims: (self.state_dim, self.goal_dim, self.action_dim),
-            actor: self.actor.state(),
-            critic: self.critic.state(),
-            critic_target: self.critic_target.state(),
-            actor_opt: self.actor_opt.state(),
-            critic_opt: self.critic_opt.state(),
-            log_alpha: self.log_alpha,
-            alpha_adam: self.alpha_adam.clone(),
-            target_entropy: self.target_entropy,
-            rng: self.rng.clone(),
-        }
-    }
-
-    /// The networks' parameters: actor, critics, target critics.
-    #[cfg(test)]
-    pub(crate) fn params(&self) -> [&[Vec<f32>]; 3] {
-        [self.actor.params(), self.critic.params(), self.critic_target.params()]
-    }
-
     /// Concatenates rows of the given parts (`(data, width)`) into `out`.
-    pub(crate) fn concat_rows(parts: &[(&[f32], usize)], n: usize, out: &mut Vec<f32>) {
+    fn concat_rows(parts: &[(&[f32], usize)], n: usize, out: &mut Vec<f32>) {
         out.clear();
         for i in 0..n {
             for (data, w) in parts {

@@ -1,9 +1,8 @@
-//! Soft actor-critic for goal-conditioned control: config, the squashed Gaussian head, the learner
-//! (host kernel) and the burn-tensor reference update it is checked and benchmarked against.
+//! Soft actor-critic for goal-conditioned control: config, the squashed Gaussian head and the
+//! learner (host kernel).
 
 mod config;
 mod learner;
-pub(crate) mod reference;
 mod scalar_adam;
 mod squash;
 
