@@ -2,8 +2,7 @@
 //! reset-free algorithms.
 
 use rsa_core::algorithms::{Episodic, EpisodicConfig, RandomGoals, RandomGoalsConfig};
-use rsa_core::builtin::{CountExplorerConfig, UniformPolicyConfig};
-use rsa_core::testing::{PointRoomConfig, PointRoomFactory};
+use rsa_core::builtin::{CountExplorerConfig, PointRoomConfig, PointRoomFactory, UniformPolicyConfig};
 use rsa_core::{EnvFactory, stream};
 
 use crate::{PluginConfig, PluginError, Registry};
