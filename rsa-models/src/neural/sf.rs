@@ -95,7 +95,7 @@ struct Scratch {
     x: Vec<f32>,
     /// `[s', a']` rows, `[n, S + A]`.
     x_next: Vec<f32>,
-    /// TD errors, then `dL/dpsi`, `[n]`.
+    /// TD targets `y`, then `dL/dpsi = (psi - y) / n`, `[n]`.
     td: Vec<f32>,
     trace: HostTrace,
     target_trace: HostTrace,
