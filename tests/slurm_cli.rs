@@ -107,6 +107,25 @@ fn write_config(dir: &Path, text: &str) -> PathBuf {
     cfg
 }
 
+/// A test's share of the machine: the cluster lock, a fresh one-node cluster, a temporary directory
+/// with the sweep's config and the sweep directory's path. Bind `_one` first: locals drop in
+/// reverse order, so the cluster stops before the lock lets the next test start one.
+struct OnCluster {
+    _one: std::sync::MutexGuard<'static, ()>,
+    cluster: SlurmCluster,
+    dir: PathBuf,
+    cfg: PathBuf,
+    out: PathBuf,
+}
+
+fn on_cluster(name: &str) -> OnCluster {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let cluster = SlurmCluster::start(name);
+    let dir = tmp(name);
+    let cfg = write_config(&dir, SWEEP);
+    OnCluster { _one, cluster, out: dir.join("sweep"), dir, cfg }
+}
+
 #[test]
 fn a_two_by_two_sweep_through_slurm_gives_the_local_summary() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
@@ -148,11 +167,7 @@ fn a_two_by_two_sweep_through_slurm_gives_the_local_summary() {
 
 #[test]
 fn a_cell_cancelled_with_scancel_is_failed_and_resubmit_completes_it() {
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let cluster = SlurmCluster::start("scancel");
-    let dir = tmp("scancel");
-    let cfg = write_config(&dir, SWEEP);
-    let out = dir.join("sweep");
+    let OnCluster { _one, cluster, dir, cfg, out } = on_cluster("scancel");
     // One algorithm x two seeds, long enough (a few seconds) to be cancelled while running.
     ok(rsa(
         Some(&cluster),
@@ -217,11 +232,7 @@ fn a_cell_cancelled_with_scancel_is_failed_and_resubmit_completes_it() {
 
 #[test]
 fn a_failing_cell_gets_the_aggregation_cancelled_and_is_reported_failed() {
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let cluster = SlurmCluster::start("failing");
-    let dir = tmp("failing");
-    let cfg = write_config(&dir, SWEEP);
-    let out = dir.join("sweep");
+    let OnCluster { _one, cluster, dir, cfg, out } = on_cluster("failing");
     // The jobs run this wrapper (--rsa-bin): one cell's `rsa train` fails, the others are real.
     let wrapper = dir.join("rsa-wrapper");
     std::fs::write(
@@ -252,11 +263,7 @@ fn a_failing_cell_gets_the_aggregation_cancelled_and_is_reported_failed() {
 
 #[test]
 fn an_sbatch_refusal_is_passed_on_and_the_sweep_stays_readable() {
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let cluster = SlurmCluster::start("refusal");
-    let dir = tmp("refusal");
-    let cfg = write_config(&dir, SWEEP);
-    let out = dir.join("sweep");
+    let OnCluster { _one, cluster, dir, cfg, out } = on_cluster("refusal");
     let o = rsa(
         Some(&cluster),
         &["compare", "--config", p(&cfg), "--backend", "slurm", "--out", p(&out), "--partition", "nope"],

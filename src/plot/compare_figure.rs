@@ -30,7 +30,8 @@ pub enum PlotError {
 /// Which value of a row a panel shows: `(mean, std)`.
 type Column = fn(&SummaryRow) -> (f64, f64);
 
-const COLOURS: [RGBColor; 8] = [
+/// One colour per series (algorithm or run), cycled beyond eight; every line figure uses them.
+pub const SERIES_COLOURS: [RGBColor; 8] = [
     RGBColor(214, 39, 40),
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
@@ -78,7 +79,7 @@ pub fn compare_figure(summary: &CompareSummary, title: &str, path: &Path) -> Res
             .draw()
             .map_err(|e| err(&e))?;
         for (i, a) in summary.algorithms.iter().enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
+            let colour = SERIES_COLOURS[i % SERIES_COLOURS.len()];
             let pts: Vec<(f64, f64, f64)> = summary
                 .rows
                 .iter()

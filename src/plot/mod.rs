@@ -6,6 +6,6 @@ mod compare_figure;
 mod font;
 mod legend;
 
-pub use compare_figure::{FIGURE_SIZE, PlotError, compare_figure};
+pub use compare_figure::{FIGURE_SIZE, PlotError, SERIES_COLOURS, compare_figure};
 pub use font::ensure_font;
 pub use legend::draw_legend;

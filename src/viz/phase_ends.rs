@@ -17,8 +17,10 @@ use crate::render::{Layer, MazeCanvas, Rgb, draw_layer, draw_maze};
 
 /// Height of the title strip above each panel, pixels (three lines).
 const TITLE: u32 = 58;
-/// Colours of the phase-end reasons, in sorted reason order (cycled beyond).
-const REASON_COLOURS: [Rgb; 4] = [Rgb::GREEN, Rgb::BLUE, Rgb(23, 190, 207), Rgb(140, 86, 75)];
+/// Colours of the phase-end reasons with the names the titles give them, in sorted reason order
+/// (cycled beyond).
+const REASON_COLOURS: [(Rgb, &str); 4] =
+    [(Rgb::GREEN, "green"), (Rgb::BLUE, "blue"), (Rgb(23, 190, 207), "cyan"), (Rgb(140, 86, 75), "brown")];
 /// Manual resets by the supervisor's irreversibility rule (trap falls).
 const TRAP_FALL: Rgb = Rgb::RED;
 /// Manual resets an algorithm asked for by its own rule, and physics blow-ups.
@@ -87,7 +89,7 @@ pub fn read_phase_ends(run_dir: &Path, steps: u64, windows: usize) -> Result<Vec
     Ok(out)
 }
 
-fn reason_colours(windows: &[PhaseEndWindow]) -> BTreeMap<String, Rgb> {
+fn reason_colours(windows: &[PhaseEndWindow]) -> BTreeMap<String, (Rgb, &'static str)> {
     let mut reasons: Vec<&String> = windows.iter().flat_map(|w| w.phase_ends.keys()).collect();
     reasons.sort();
     reasons.dedup();
@@ -96,15 +98,6 @@ fn reason_colours(windows: &[PhaseEndWindow]) -> BTreeMap<String, Rgb> {
         .enumerate()
         .map(|(i, r)| (r.clone(), REASON_COLOURS[i % REASON_COLOURS.len()]))
         .collect()
-}
-
-fn colour_name(c: Rgb) -> &'static str {
-    match c {
-        Rgb::GREEN => "green",
-        Rgb::BLUE => "blue",
-        Rgb(23, 190, 207) => "cyan",
-        _ => "brown",
-    }
 }
 
 /// Draws one panel per window into `path` (PNG): phase ends as small discs coloured by reason,
@@ -131,7 +124,7 @@ pub fn draw_phase_ends(layout: &MazeLayout, windows: &[PhaseEndWindow], path: &P
         let ends = w
             .phase_ends
             .iter()
-            .map(|(r, pts)| format!("{} {r} {}", colour_name(colours[r]), pts.len()))
+            .map(|(r, pts)| format!("{} {r} {}", colours[r].1, pts.len()))
             .collect::<Vec<_>>()
             .join(", ");
         let lines = [
@@ -154,7 +147,7 @@ pub fn draw_phase_ends(layout: &MazeLayout, windows: &[PhaseEndWindow], path: &P
             layers.push(Layer::Boxes { rects: pits.clone(), color: Rgb::RED, width: 1 });
         }
         for (r, pts) in &w.phase_ends {
-            layers.push(Layer::Points { points: pts.clone(), color: colours[r], radius: 0.04 });
+            layers.push(Layer::Points { points: pts.clone(), color: colours[r].0, radius: 0.04 });
         }
         layers.push(Layer::Points { points: w.aborts.clone(), color: ABORT, radius: 0.05 });
         layers.push(Layer::Points { points: w.own_rule.clone(), color: OWN_RULE, radius: 0.07 });

@@ -8,22 +8,13 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::VizError;
-use crate::plot::{draw_legend, ensure_font};
+use crate::plot::{SERIES_COLOURS, draw_legend, ensure_font};
 use crate::render::RenderError;
 
 /// Width of the figure in pixels; each panel is [`PANEL_HEIGHT`] high.
 pub const SCALAR_FIGURE_WIDTH: u32 = 1200;
 /// Height of one panel in pixels.
 pub const PANEL_HEIGHT: u32 = 360;
-
-const COLOURS: [RGBColor; 6] = [
-    RGBColor(214, 39, 40),
-    RGBColor(31, 119, 180),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-];
 
 /// One statistic of one run: `(env_step, window mean)` rows.
 pub type ScalarRows = Vec<(u64, f64)>;
@@ -115,7 +106,7 @@ pub fn plot_scalars(
             .draw()
             .map_err(|e| draw_err(&e))?;
         for (i, (label, rows)) in series.iter().enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
+            let colour = SERIES_COLOURS[i % SERIES_COLOURS.len()];
             // A non-finite window breaks the line rather than bending it.
             let mut segment = vec![];
             let mut segments = vec![];

@@ -64,6 +64,13 @@ impl Supervisor {
         }
     }
 
+    /// The cause of a manual reset an agent's own rule asks for: a rule that fires while the agent
+    /// is in a trap is a trap fall (the human had to step in anyway), so the count by cause stays
+    /// the same for every algorithm.
+    pub fn cause_of_rule(&self, env: &dyn Env, rule: String) -> ResetCause {
+        if env.is_irreversible() { ResetCause::Irreversible } else { ResetCause::AlgorithmRule(rule) }
+    }
+
     /// Performs a manual reset; counts it unless it is the initial placement.
     pub fn manual_reset(&mut self, env: &mut dyn Env, cause: &ResetCause) -> Result<(), EnvError> {
         env.manual_reset(&mut self.rng)?;

@@ -289,13 +289,7 @@ impl Trainer {
                 self.log(EventKind::Agent(e))?;
             }
             if let Some(rule) = fb.request_reset {
-                // A rule that fires while the agent is in a trap is a trap fall: the human had to
-                // step in anyway, so the count by cause stays the same for every algorithm.
-                let cause = if self.env.is_irreversible() {
-                    ResetCause::Irreversible
-                } else {
-                    ResetCause::AlgorithmRule(rule)
-                };
+                let cause = self.supervisor.cause_of_rule(self.env.as_ref(), rule);
                 self.manual_reset(cause)?;
             } else if self.supervisor.needs_reset(self.env.as_ref(), fb.phase_ended) {
                 self.manual_reset(ResetCause::Irreversible)?;
