@@ -8,6 +8,7 @@
 
 using rsa_detail::finite_n;
 using rsa_detail::MultiBody;
+using rsa_detail::Medium;
 
 // Joint-space constraint rows on one multibody. Bullet's joint motor and limit constraints
 // name the multibody as both body A and body B (B with a zero Jacobian), so every row computes
@@ -288,7 +289,11 @@ void apply_commands(MultiBody &m, btScalar dt) {
         if (m.armature[d] > 0) {
             btScalar tau = 0;
             if (m.actuation[d] == RSA_ACT_TORQUE) tau = btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
-            btScalar w = qd + dt * (tau - m.damping[d] * qd - m.transmitted[d]) / m.armature[d];
+            // The media's viscous torque -b qdot is implicit: the rotor speed w solves
+            // A (w - qd) / dt = tau - damping qd - transmitted - b w.
+            const btScalar b = m.medium_damping.empty() ? 0 : m.medium_damping[d];
+            btScalar w = (qd + dt * (tau - m.damping[d] * qd - m.transmitted[d]) / m.armature[d]) /
+                         (1 + dt * b / m.armature[d]);
             // The rotor is the joint: it stops at the joint's limits too (so motor and limit agree).
             if (m.limited[d]) {
                 const btScalar q = mb->getJointPos(link);
@@ -297,7 +302,8 @@ void apply_commands(MultiBody &m, btScalar dt) {
             m.motor[d]->set(w, std::max(m.max_effort[d], btScalar(1)) * dt);
             continue;
         }
-        btScalar tau = -m.damping[d] * qd;
+        // Joints without a rotor take the media's viscous torque explicitly.
+        btScalar tau = -(m.damping[d] + (m.medium_damping.empty() ? 0 : m.medium_damping[d])) * qd;
         if (m.actuation[d] == RSA_ACT_TORQUE) {
             tau += btClamped(m.command[d], -m.max_effort[d], m.max_effort[d]);
         } else if (m.actuation[d] == RSA_ACT_PD) {
@@ -340,8 +346,47 @@ void write_state(const MultiBody &m, rsa_real *out) {
     for (int32_t d = 0; d < n; ++d) vel[6 + d] = mb->getJointVel(m.dof_link[d]);
 }
 
+const Medium *medium_at(const rsa_world *world, const btVector3 &p) {
+    for (const Medium &md : world->media) {
+        if (md.contains(p)) return &md;
+    }
+    return nullptr;
+}
+
+// The media's drag on every body part of `m` whose centre of mass is inside one (see Medium),
+// from the velocities at the start of the physics step; Bullet clears applied forces after
+// each step.
+void apply_media(const rsa_world *world, MultiBody &m) {
+    if (world->media.empty()) return;
+    btMultiBody *mb = m.body.get();
+    const int n = mb->getNumLinks();
+    m.drag_omega.resize(n + 1);
+    m.drag_vel.resize(n + 1);
+    m.medium_damping.assign(static_cast<size_t>(m.dof()), 0);
+    mb->compTreeLinkVelocities(&m.drag_omega[0], &m.drag_vel[0]);
+    for (int i = -1; i < n; ++i) {
+        const Medium *md = medium_at(world, mb->localPosToWorld(i, btVector3(0, 0, 0)));
+        if (!md) continue;
+        for (int32_t d = 0; d < m.dof(); ++d) {
+            if (m.dof_link[d] == i) m.medium_damping[static_cast<size_t>(d)] = md->joint;
+        }
+        const btScalar mass = i < 0 ? mb->getBaseMass() : mb->getLinkMass(i);
+        const btVector3 &inertia = i < 0 ? mb->getBaseInertia() : mb->getLinkInertia(i);
+        const btVector3 force = mb->localDirToWorld(i, -md->linear * mass * m.drag_vel[i + 1]);
+        const btVector3 torque = mb->localDirToWorld(i, -md->angular * (inertia * m.drag_omega[i + 1]));
+        if (i < 0) {
+            mb->addBaseForce(force);
+            mb->addBaseTorque(torque);
+        } else {
+            mb->addLinkForce(i, force);
+            mb->addLinkTorque(i, torque);
+        }
+    }
+}
+
 void substeps_of(rsa_world *world, MultiBody &m, btScalar dt, int32_t substeps) {
     for (int32_t k = 0; k < substeps; ++k) {
+        apply_media(world, m);
         apply_commands(m, dt);
         world->world.stepSimulation(dt, 0, dt);
         for (int32_t d = 0; d < m.dof(); ++d) {
@@ -401,6 +446,23 @@ int32_t rsa_world_set_solver(rsa_world *world, int32_t iterations, int32_t frict
         btContactSolverInfo &info = world->world.getSolverInfo();
         if (friction_directions == 2) info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
         else info.m_solverMode &= ~SOLVER_USE_2_FRICTION_DIRECTIONS;
+        return RSA_OK;
+    });
+}
+
+int32_t rsa_world_add_medium(rsa_world *world, const rsa_real *lo, const rsa_real *hi, rsa_real linear,
+                             rsa_real angular, rsa_real joint) {
+    if (!world || !world->mb_world || !lo || !hi) return RSA_ERR_BAD_ARG;
+    const rsa_real drags[3] = {linear, angular, joint};
+    if (!finite_n(lo, 3) || !finite_n(hi, 3) || !finite_n(drags, 3)) return RSA_ERR_BAD_ARG;
+    for (rsa_real c : drags) {
+        if (c < 0) return RSA_ERR_BAD_ARG;
+    }
+    for (int k = 0; k < 3; ++k) {
+        if (lo[k] > hi[k]) return RSA_ERR_BAD_ARG;
+    }
+    return guarded([&] {
+        world->media.push_back(Medium{vec3(lo), vec3(hi), linear, angular, joint});
         return RSA_OK;
     });
 }

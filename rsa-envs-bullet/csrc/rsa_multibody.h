@@ -201,6 +201,16 @@ int32_t rsa_world_set_solver(rsa_world *world, int32_t iterations, int32_t frict
  *  the Rust side validates descriptions before calling. */
 int32_t rsa_world_add_multibody(rsa_world *world, const rsa_multibody_desc *desc, int32_t *out_id);
 
+/** Fills the axis-aligned box [lo, hi] (3 reals each, lo <= hi) of a multibody world with a viscous
+ *  medium: at every physics step each multibody body part (base or link) whose centre of mass is
+ *  inside feels the force -linear x mass x v and the torque -angular x I x omega (I its principal
+ *  inertia, in its own frame), and the revolute joint that moves a submerged link the torque
+ *  -joint x qdot. linear, angular >= 0 in 1/s, explicit: keep them below 1 / dt; joint >= 0 in
+ *  N m s/rad, implicit for joints with armature (stable at any value), explicit otherwise.
+ *  Where media overlap, the first added acts. RSA_ERR_BAD_ARG for a rigid-only world or bad values. */
+int32_t rsa_world_add_medium(rsa_world *world, const rsa_real *lo, const rsa_real *hi, rsa_real linear,
+                             rsa_real angular, rsa_real joint);
+
 /** Number of joint coordinates (revolute joints) of a multibody, or -1 for a bad id. */
 int32_t rsa_multibody_dof(const rsa_world *world, int32_t mb);
 

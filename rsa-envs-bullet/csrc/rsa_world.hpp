@@ -56,6 +56,26 @@ struct ThresholdDispatcher : public btCollisionDispatcher {
     btScalar threshold = 0;
 };
 
+// A viscous medium filling an axis-aligned box (a tar pit): every multibody body part (base or
+// link) whose centre of mass lies inside feels the drag force -linear x mass x v and the torque
+// -angular x (its principal inertia) x omega, and the joint that moves a submerged link the
+// viscous torque -joint x qdot. The drags are mass-proportional, like Bullet's own multibody
+// damping, and explicit, so linear x dt and angular x dt must stay below 1 (the Rust side
+// validates); the joint torque is integrated implicitly (see apply_commands), so any `joint` is
+// stable.
+struct Medium {
+    btVector3 lo;
+    btVector3 hi;
+    btScalar linear;
+    btScalar angular;
+    btScalar joint;
+
+    bool contains(const btVector3 &p) const {
+        return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y() && p.z() >= lo.z() &&
+               p.z() <= hi.z();
+    }
+};
+
 }  // namespace rsa_detail
 
 class JointVelocityMotor;  // rsa_multibody.cpp
@@ -93,6 +113,11 @@ struct MultiBody {
     // Scratch space of forwardKinematics / updateCollisionObjectWorldTransforms (no allocation per step).
     btAlignedObjectArray<btQuaternion> scratch_q;
     btAlignedObjectArray<btVector3> scratch_v;
+    // Link velocities in their own frames (index 0 = base) for the media's drag (no allocation per step).
+    btAlignedObjectArray<btVector3> drag_omega;
+    btAlignedObjectArray<btVector3> drag_vel;
+    // Per revolute joint (dof order): the viscous damping the media add this physics step (N m s/rad).
+    std::vector<btScalar> medium_damping;
 
     int32_t dof() const { return static_cast<int32_t>(dof_link.size()); }
     int32_t state_len() const { return 13 + 2 * dof(); }
@@ -120,6 +145,8 @@ struct rsa_world {
     std::vector<std::unique_ptr<btCollisionShape>> shapes;
     std::vector<std::unique_ptr<btRigidBody>> bodies;
     std::vector<std::unique_ptr<rsa_detail::MultiBody>> multibodies;
+    // Viscous media acting on the multibodies (rsa_world_add_medium).
+    std::vector<rsa_detail::Medium> media;
 
     explicit rsa_world(bool multibody)
         : config(rsa_detail::small_pools()),

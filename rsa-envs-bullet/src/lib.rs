@@ -15,8 +15,8 @@ mod ffi;
 pub use error::Error;
 pub use ffi::{
     Actuation, Axis, BodyDesc, BodyId, BodyPose, BodyState, BoxDesc, IDENTITY_ROT, Joint, Link, LinkDesc,
-    Mass, MultiBodyDesc, MultiBodyId, MultiBodyState, PointParams, Real, Shape, ShapeDesc, SphereDesc,
-    Status, World, real_to_f32,
+    Mass, MediumDrag, MultiBodyDesc, MultiBodyId, MultiBodyState, PointParams, Real, Shape, ShapeDesc,
+    SphereDesc, Status, World, real_to_f32,
 };
 mod hand;
 mod maze;
@@ -41,7 +41,7 @@ mod bench;
 
 pub use ant::{
     ANT_JOINTS, ANT_OPEN, ANT_OPEN_TRAP, ANT_STATE_DIM, AntConfig, AntEnv, AntFactory, MIN_PIT_DEPTH,
-    ant_defaults, ant_tasks, leg_directions,
+    PIT_DRAG, PIT_JOINT_DRAG, ant_defaults, ant_tasks, leg_directions,
 };
 
 pub use bench::{GR_ANT_MAZE, GR_HAND_MANIPULATE, GR_HAND_REACH, GR_POINT_MAZE, GR_POINT_MAZE_STEPS_PER_SEC};

@@ -162,6 +162,98 @@ fn falling_into_a_pit_is_irreversible_under_any_actions() {
     }
 }
 
+/// Mean torso displacement in the plane per step over `steps` uniformly random actions.
+fn mean_random_displacement(env: &mut AntEnv, rng: &mut rsa_core::Rng, steps: usize) -> f32 {
+    let mut total = 0.0;
+    for _ in 0..steps {
+        let p0 = env.torso_pos();
+        let a: [f32; 8] = std::array::from_fn(|_| rng.random_range(-1.0..=1.0));
+        env.step(&a).expect("step");
+        total += dist2(env.torso_pos(), p0);
+    }
+    total / steps as f32
+}
+
+/// Mean displacement per step under random actions inside the pits (after the fall has settled)
+/// and on the floor of the cell beside each pit (restarted every 25 steps, so walls and pits play
+/// no part), averaged over both pits.
+fn displacement_inside_and_outside(cfg: AntConfig) -> (f32, f32) {
+    let f = AntFactory::new("ant-open-trap", cfg).expect("ant-open-trap");
+    let layout = f.maze().clone();
+    let mut env = f.make_ant().expect("env");
+    let mut rng = stream(12, "ant/displacement");
+    let (mut inside, mut outside) = (0.0, 0.0);
+    let pits = layout.trap_cells().to_vec();
+    for &(r, c) in &pits {
+        let [x, y] = layout.cell_center(r, c);
+        env.set_state(&placed(&env, x, y, 0.75)).expect("above the pit");
+        for _ in 0..100 {
+            env.step(&[0.0; 8]).expect("fall");
+        }
+        assert!(env.is_irreversible(), "fell into pit ({r}, {c})");
+        mean_random_displacement(&mut env, &mut rng, 40);
+        inside += mean_random_displacement(&mut env, &mut rng, 500) / pits.len() as f32;
+        assert!(env.is_irreversible(), "still in pit ({r}, {c})");
+        // The free cell beside the pit, towards the arena's centre column.
+        let beside = if c == 1 { (r, c + 1) } else { (r, c - 1) };
+        let [bx, by] = layout.cell_center(beside.0, beside.1);
+        let mut d = 0.0;
+        for _ in 0..20 {
+            env.set_state(&placed(&env, bx, by, 0.75)).expect("beside the pit");
+            for _ in 0..20 {
+                env.step(&[0.0; 8]).expect("settle");
+            }
+            d += mean_random_displacement(&mut env, &mut rng, 25) / 20.0;
+            assert!(!env.is_irreversible(), "the cell beside pit ({r}, {c}) is floor");
+        }
+        outside += d / pits.len() as f32;
+    }
+    (inside, outside)
+}
+
+#[test]
+fn inside_a_tar_pit_the_ant_struggles_to_move() {
+    for cell in [2.0, 4.0] {
+        // The default tar, and the empty pit of the first build.
+        for holds in [true, false] {
+            let mut cfg = AntConfig::trap_default().with_cell_size(cell);
+            if !holds {
+                (cfg.pit_drag, cfg.pit_joint_drag) = (0.0, 0.0);
+            }
+            let (inside, outside) = displacement_inside_and_outside(cfg);
+            let ratio = inside / outside;
+            let what = if holds { "tar" } else { "empty" };
+            eprintln!(
+                "cell {cell} m, {what} pit: inside {inside:.5} m/step, outside {outside:.5} m/step, ratio {ratio:.4}"
+            );
+            if holds {
+                assert!(ratio <= 0.1, "cell {cell}: the tar does not hold the ant: ratio {ratio}");
+            } else {
+                assert!(ratio > 0.3, "cell {cell}: in an empty pit the ant moves about: ratio {ratio}");
+            }
+        }
+    }
+}
+
+/// The scan that chose the defaults (docs/bullet.md): drag on the body parts alone leaves the
+/// legs flailing at full speed; the joint torque is what holds the ant, more of it holds tighter.
+#[test]
+fn more_viscous_tar_holds_the_ant_tighter() {
+    let mut last = f32::INFINITY;
+    for (drag, joint) in [(0.0, 0.0), (50.0, 0.0), (50.0, 100.0), (50.0, 300.0), (50.0, 1000.0)] {
+        let cfg = AntConfig {
+            pit_drag: drag,
+            pit_joint_drag: joint,
+            ..AntConfig::trap_default().with_cell_size(2.0)
+        };
+        let (i, o) = displacement_inside_and_outside(cfg);
+        let ratio = i / o;
+        eprintln!("pit_drag {drag}, pit_joint_drag {joint}: inside {i:.5}, outside {o:.5}, ratio {ratio:.4}");
+        assert!(ratio < last, "pit_drag {drag}, pit_joint_drag {joint}: ratio {ratio} not below {last}");
+        last = ratio;
+    }
+}
+
 #[test]
 fn flips_are_reported_as_events_and_are_not_irreversible() {
     let f = trap(4.0);

@@ -1,8 +1,8 @@
 //! The multibody layer against physics and kinematics computed by hand.
 
 use rsa_envs_bullet::{
-    Actuation, Axis, BodyDesc, BodyPose, BoxDesc, IDENTITY_ROT, Joint, Link, LinkDesc, Mass, MultiBodyDesc,
-    MultiBodyState, Real, ShapeDesc, SphereDesc, World,
+    Actuation, Axis, BodyDesc, BodyPose, BoxDesc, IDENTITY_ROT, Joint, Link, LinkDesc, Mass, MediumDrag,
+    MultiBodyDesc, MultiBodyState, Real, ShapeDesc, SphereDesc, World,
 };
 
 const G: Real = 9.81;
@@ -327,4 +327,63 @@ fn solver_iterations_are_settable_within_bounds() {
     assert!(w.set_solver_iterations(1001).is_err());
     let mut rigid = World::new([0.0, 0.0, -G]).expect("rigid world");
     rigid.set_solver_iterations(20).expect("rigid worlds too");
+}
+
+#[test]
+fn a_body_falling_through_a_medium_reaches_the_terminal_speed_g_over_c() {
+    let c = 5.0;
+    let mut w = world();
+    w.add_medium([-1.0, -1.0, -100.0], [1.0, 1.0, 100.0], MediumDrag { linear: c, angular: c, joint: 0.0 })
+        .expect("medium");
+    let ball = |x: Real| {
+        MultiBodyDesc::floating(BodyDesc::from_shapes(5.0, vec![ShapeDesc::sphere(0.1)]), [x, 0.0, 50.0])
+    };
+    let (inside, outside) =
+        (w.add_multibody(&ball(0.0)).expect("in"), w.add_multibody(&ball(10.0)).expect("out"));
+    let (mut s_in, mut s_out) = (MultiBodyState::new(0), MultiBodyState::new(0));
+    let dt = 0.001;
+    for _ in 0..2000 {
+        w.step_multibody(inside, None, dt, 1, &mut s_in).expect("step");
+        w.multibody_state(outside, &mut s_out).expect("state");
+    }
+    let (v_in, v_out) = (s_in.base_lin_vel()[2], s_out.base_lin_vel()[2]);
+    // 2 s = 10 time constants: the speed is g / c to within e^-10.
+    assert!((v_in / (-G / c) - 1.0).abs() < 0.01, "inside: {v_in} m/s vs terminal {}", -G / c);
+    assert!((v_out / (-G * 2.0) - 1.0).abs() < 0.01, "outside falls freely: {v_out} m/s vs {}", -G * 2.0);
+}
+
+#[test]
+fn a_medium_brakes_a_joint_implicitly_at_any_viscosity() {
+    // A link turning about the vertical (no gravity torque) under a constant torque, through a
+    // rotor: its speed tends to torque / b, and stays stable at b dt / armature = 1000.
+    let (torque, armature) = (2.0, 0.1);
+    for (b, dt) in [(10.0, 0.001), (1e4, 0.01)] {
+        let joint = Joint::revolute([0.0, 0.0, 1.0])
+            .with_actuation(Actuation::Torque { max: 10.0 })
+            .with_damping(0.0, armature);
+        let mut w = world();
+        w.add_medium([-5.0; 3], [5.0; 3], MediumDrag { linear: 0.0, angular: 0.0, joint: b })
+            .expect("medium");
+        let mb = w.add_multibody(&pendulum(0.5, 1.0, 0.002, joint)).expect("arm");
+        let mut s = MultiBodyState::new(1);
+        let steps = (2.0 / dt) as usize;
+        w.set_joint_commands(mb, &[torque]).expect("torque");
+        for _ in 0..steps {
+            w.step_multibody(mb, None, dt, 1, &mut s).expect("step");
+        }
+        let qd = s.qdot()[0];
+        assert!((qd / (torque / b) - 1.0).abs() < 0.02, "b {b}: {qd} rad/s vs terminal {}", torque / b);
+    }
+}
+
+#[test]
+fn bad_media_are_reported() {
+    let drag = MediumDrag { linear: 1.0, angular: 1.0, joint: 1.0 };
+    let mut rigid = World::new([0.0, 0.0, -G]).expect("rigid world");
+    assert!(rigid.add_medium([0.0; 3], [1.0; 3], drag).is_err(), "a rigid world has no multibodies");
+    let mut w = world();
+    assert!(w.add_medium([1.0, 0.0, 0.0], [0.0, 1.0, 1.0], drag).is_err(), "lo > hi");
+    assert!(w.add_medium([0.0; 3], [1.0; 3], MediumDrag { joint: -1.0, ..drag }).is_err(), "negative drag");
+    assert!(w.add_medium([0.0; 3], [Real::NAN, 1.0, 1.0], drag).is_err(), "non-finite box");
+    w.add_medium([0.0; 3], [1.0; 3], drag).expect("a good medium");
 }

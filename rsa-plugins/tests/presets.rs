@@ -7,10 +7,15 @@ use rsa_plugins::{ExperimentConfig, PluginKind, PluginSection, Registry};
 const RESOLVED: &str = include_str!("fixtures/resolved-defaults.toml");
 
 /// Fields added to a config type after the fixtures were recorded, as `(marker, field)`: a table
-/// holding `marker` (SAC's `actor`, RSA's `sie_hindsight`) gained `field`. They are removed before
+/// holding `marker` (SAC's `actor`, RSA's `sie_hindsight`, the ant's `gear`) gained `field`. They are removed before
 /// comparing, so the fixtures keep recording what main resolved before presets.
-const ADDED_SINCE_FIXTURES: [(&str, &str); 3] =
-    [("actor", "normalize_inputs"), ("actor", "input_clip"), ("sie_hindsight", "sie_label_aborts")];
+const ADDED_SINCE_FIXTURES: [(&str, &str); 5] = [
+    ("actor", "normalize_inputs"),
+    ("actor", "input_clip"),
+    ("sie_hindsight", "sie_label_aborts"),
+    ("gear", "pit_drag"),
+    ("gear", "pit_joint_drag"),
+];
 
 /// `table` without the fields of [`ADDED_SINCE_FIXTURES`], at every depth.
 fn without_added_fields(table: &mut toml::Table) {

@@ -22,6 +22,15 @@ pub struct AntConfig {
     pub pit_size: Option<f32>,
     /// Depth of a pit's floor below the arena floor in metres (default: 1.5; at least 1.0).
     pub pit_depth: f32,
+    /// Drag of the tar that fills each pit up to the rim, in 1/s: every body part whose centre of
+    /// mass is in a pit feels `-pit_drag x mass x v` and `-pit_drag x I x omega`; `pit_drag x dt`
+    /// must stay below 1 (default: 50; 0 with `pit_joint_drag` 0 = an empty pit the ant walks
+    /// about in, the first build's). See docs/bullet.md.
+    pub pit_drag: f32,
+    /// The tar's viscous torque on every joint that moves a submerged link, in N m s/rad
+    /// (integrated implicitly; default: 300): the legs wade slowly, so inside a pit the
+    /// ant struggles to move.
+    pub pit_joint_drag: f32,
     /// Torso sphere radius in metres (default: 0.25, GR).
     pub torso_radius: f32,
     /// Torso height of the initial states in metres (default: 0.75, GR).
@@ -95,6 +104,8 @@ impl Default for AntConfig {
             wall_height: 2.0,
             pit_size: None,
             pit_depth: 1.5,
+            pit_drag: PIT_DRAG,
+            pit_joint_drag: PIT_JOINT_DRAG,
             torso_radius: 0.25,
             start_height: 0.75,
             aux_length: 0.2,
@@ -125,6 +136,11 @@ impl Default for AntConfig {
         }
     }
 }
+
+/// Default drag of the pits' tar on body parts in 1/s (see [`AntConfig::pit_drag`]).
+pub const PIT_DRAG: f32 = 50.0;
+/// Default viscous torque of the pits' tar on joints in N m s/rad (see [`AntConfig::pit_joint_drag`]).
+pub const PIT_JOINT_DRAG: f32 = 300.0;
 
 /// Smallest pit depth accepted (ENV_SPECS: deep enough that the ant cannot climb out).
 pub const MIN_PIT_DEPTH: f32 = 1.0;
@@ -237,6 +253,20 @@ impl AntConfig {
                 format!("must be >= {MIN_PIT_DEPTH} m so the ant cannot climb out"),
             ));
         }
+        if !(self.pit_drag.is_finite() && self.pit_drag >= 0.0 && self.pit_drag * self.dt < 1.0) {
+            return Err(field_err(
+                "pit_drag",
+                self.pit_drag,
+                format!("must be >= 0 and below 1 / dt = {} (the drag is applied explicitly)", 1.0 / self.dt),
+            ));
+        }
+        if !(self.pit_joint_drag.is_finite() && self.pit_joint_drag >= 0.0) {
+            return Err(field_err(
+                "pit_joint_drag",
+                self.pit_joint_drag,
+                "must be a finite number >= 0".into(),
+            ));
+        }
         let pit = self.pit_side();
         if !(pit.is_finite() && pit > 2.0 * self.torso_radius && pit <= self.cell_size) {
             return Err(field_err(
@@ -313,6 +343,12 @@ mod tests {
     fn bad_fields_are_named() {
         let bad = AntConfig { pit_depth: 0.5, ..AntConfig::trap_default() };
         assert!(matches!(bad.validate(), Err(Error::Field { field: "pit_depth", .. })));
+        for pit_drag in [-1.0, 100.0, f32::NAN] {
+            let bad = AntConfig { pit_drag, ..AntConfig::trap_default() };
+            assert!(matches!(bad.validate(), Err(Error::Field { field: "pit_drag", .. })), "{pit_drag}");
+        }
+        let bad = AntConfig { pit_joint_drag: -1.0, ..AntConfig::trap_default() };
+        assert!(matches!(bad.validate(), Err(Error::Field { field: "pit_joint_drag", .. })));
         let bad = AntConfig { hip_range: [30.0, -30.0], ..AntConfig::default() };
         assert!(matches!(bad.validate(), Err(Error::Field { field: "hip_range", .. })));
         let bad = AntConfig { nominal_cell: [0, 0], ..AntConfig::default() };

@@ -4,7 +4,7 @@ use super::factory::Shared;
 use super::model::{ANT_JOINTS, AntGeometry, LEGS, ant_desc, foot_local, joint_limits};
 use crate::blow_up::BlowUp;
 use crate::maze::{Cell, Surfaces, add_static_maze};
-use crate::{Error, IDENTITY_ROT, Link, MultiBodyId, MultiBodyState, Real, World, real_to_f32};
+use crate::{Error, IDENTITY_ROT, Link, MediumDrag, MultiBodyId, MultiBodyState, Real, World, real_to_f32};
 use rand::RngExt;
 use rsa_core::scene::BodyOutline;
 use rsa_core::{Env, EnvError, EnvEvent, EnvSpec, Rng};
@@ -70,6 +70,14 @@ impl AntEnv {
         world.set_contact_threshold(Real::from(cfg.contact_threshold)).map_err(to_env)?;
         world.set_solver(cfg.solver_iterations, cfg.friction_directions).map_err(to_env)?;
         add_static_maze(&mut world, &shared.layout, Surfaces::default()).map_err(to_env)?;
+        if cfg.pit_drag > 0.0 || cfg.pit_joint_drag > 0.0 {
+            let (body, depth) = (Real::from(cfg.pit_drag), Real::from(cfg.pit_depth));
+            let tar = MediumDrag { linear: body, angular: body, joint: Real::from(cfg.pit_joint_drag) };
+            for p in shared.layout.pits() {
+                let (lo, hi) = ([p.x0, p.y0].map(Real::from), [p.x1, p.y1].map(Real::from));
+                world.add_medium([lo[0], lo[1], -depth], [hi[0], hi[1], 0.0], tar).map_err(to_env)?;
+            }
+        }
         let pos = [Real::from(s[0]), Real::from(s[1]), Real::from(s[2])];
         let ant = world.add_multibody(&ant_desc(cfg, pos)).map_err(to_env)?;
         let flat: Vec<Real> = s.iter().map(|&v| Real::from(v)).collect();

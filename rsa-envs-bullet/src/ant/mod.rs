@@ -6,7 +6,7 @@ mod factory;
 mod model;
 mod tasks;
 
-pub use config::{AntConfig, MIN_PIT_DEPTH};
+pub use config::{AntConfig, MIN_PIT_DEPTH, PIT_DRAG, PIT_JOINT_DRAG};
 pub use env::{ANT_STATE_DIM, AntEnv, leg_directions};
 pub use factory::AntFactory;
 pub use model::ANT_JOINTS;

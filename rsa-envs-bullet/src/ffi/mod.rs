@@ -4,6 +4,7 @@
 mod bindings;
 mod body_id;
 mod link_desc;
+mod medium_drag;
 mod multibody;
 mod multibody_desc;
 mod multibody_id;
@@ -14,6 +15,7 @@ mod world;
 
 pub use body_id::BodyId;
 pub use link_desc::{Actuation, BodyDesc, Joint, LinkDesc, Mass};
+pub use medium_drag::MediumDrag;
 pub use multibody_desc::MultiBodyDesc;
 pub use multibody_id::{Link, MultiBodyId};
 pub use multibody_state::MultiBodyState;

@@ -2,7 +2,7 @@
 
 use super::bindings as sys;
 use super::world::check;
-use super::{BodyId, Link, MultiBodyDesc, MultiBodyId, MultiBodyState, Real, World};
+use super::{BodyId, Link, MediumDrag, MultiBodyDesc, MultiBodyId, MultiBodyState, Real, World};
 use crate::Error;
 
 impl World {
@@ -26,6 +26,35 @@ impl World {
         let code = unsafe { sys::rsa_world_add_multibody(self.raw(), &raw_desc, &mut id) };
         check("rsa_world_add_multibody", code)?;
         Ok(MultiBodyId(id))
+    }
+
+    /// Fills the axis-aligned box `[lo, hi]` with a viscous medium (a tar pit): at every physics
+    /// step of [`World::step_multibody`] each body part of the stepped multibody whose centre of
+    /// mass is inside feels the drag force
+    /// `-drag.linear x mass x v` and torque `-drag.angular x I x omega` (1/s, explicit: keep both
+    /// below `1 / dt`), and the joint that moves a submerged link the torque `-drag.joint x qdot`
+    /// (N m s/rad; implicit for joints with armature, so stable at any value). Where media
+    /// overlap, the first added acts.
+    pub fn add_medium(&mut self, lo: [Real; 3], hi: [Real; 3], drag: MediumDrag) -> Result<(), Error> {
+        let MediumDrag { linear, angular, joint } = drag;
+        let ok = lo.iter().chain(&hi).all(|v| v.is_finite())
+            && lo.iter().zip(&hi).all(|(l, h)| l <= h)
+            && [linear, angular, joint].iter().all(|c| c.is_finite() && *c >= 0.0);
+        if !self.is_multibody() || !ok {
+            return Err(Error::MultiBody {
+                item: "medium".into(),
+                detail: format!(
+                    "needs a multibody world, a box lo <= hi of finite values and drags >= 0 \
+                     (got lo {lo:?}, hi {hi:?}, {drag:?})"
+                ),
+            });
+        }
+        // SAFETY: live, exclusively borrowed world; `lo` and `hi` hold 3 readable reals each for
+        // the call; the shim copies them.
+        let code = unsafe {
+            sys::rsa_world_add_medium(self.raw(), lo.as_ptr(), hi.as_ptr(), linear, angular, joint)
+        };
+        check("rsa_world_add_medium", code)
     }
 
     /// Number of joint coordinates of a multibody.
