@@ -3,8 +3,9 @@
 
 use rsa_core::{Env, EnvError, EnvFactory};
 use rsa_envs_bullet::{
-    Frame, HandDrive, HandManipulate, HandManipulateConfig, HandManipulateFactory, HandReachConfig,
-    HandReachFactory, MANIPULATE_INITIAL_POSE, Quat, fingertips, random_configuration,
+    Frame, GR_WORLD_MEETING_OFFSET, HandDrive, HandManipulate, HandManipulateConfig, HandManipulateFactory,
+    HandReachConfig, HandReachFactory, InverseKinematics, MANIPULATE_INITIAL_POSE, Quat, REACH_INITIAL_POSE,
+    fingertips, random_configuration,
 };
 
 fn reach() -> HandReachFactory {
@@ -257,7 +258,7 @@ fn opening_the_fingers_that_hold_the_cube_on_a_tilted_palm_drops_it() {
 }
 
 /// HandReach's default goals are GR's `_sample_goal`: the thumb and one other finger meet near
-/// `palm + (0, -0.09, 0.05)` (each 5 mm short of the meeting point, so the two tips are at most
+/// `palm + meeting_offset` (GR's (0, -0.09, 0.05) in this hand's axes; each 5 mm short of the meeting point, so the two tips are at most
 /// 1 cm apart); the other three tips stay where the initial pose has them; 10 % of goals are the
 /// initial pose whole. The random-configuration goals of the first build stay an option.
 #[test]
@@ -301,15 +302,16 @@ fn reach_goals_follow_gr_thumb_and_one_finger_meeting_above_the_palm() {
 }
 
 /// GR's meeting point lies where our hand can bring the thumb and a finger together: among
-/// random joint configurations some put both tips within 2 cm of it (a reachability check of the
-/// goal distribution on this hand, which is a rebuild of GR's, not a copy).
+/// random joint configurations some put both tips within 2 cm of it (a coarse check; the test
+/// below asks for whole goals within eps).
 #[test]
 fn gr_meeting_point_is_within_reach_of_thumb_and_index() {
     let f = reach();
     let env = f.make_reach().expect("env");
     let initial: Vec<f64> = HandReachConfig::default().initial_pose.iter().map(|&v| f64::from(v)).collect();
     let palm = rsa_envs_bullet::palm_frame(f.model(), upright(), &initial).pos;
-    let meeting = [palm[0], palm[1] - 0.09, palm[2] + 0.05];
+    let offset = HandReachConfig::default().meeting_offset.map(f64::from);
+    let meeting: Vec<f64> = (0..3).map(|k| palm[k] + offset[k]).collect();
     let mut rng = rsa_core::stream(4, "reach-check");
     let mut best = f64::INFINITY;
     for _ in 0..20_000 {
@@ -321,4 +323,55 @@ fn gr_meeting_point_is_within_reach_of_thumb_and_index() {
     drop(env);
     eprintln!("closest thumb + index pair to GR's meeting point over 20k random configurations: {best:.4} m");
     assert!(best < 0.02, "the thumb and index never get within {best} m of the meeting point");
+}
+
+/// GR's goals are within reach of the motors (issue #16): for 40 goals of the default sampler, the
+/// configuration closest to the goal (inverse kinematics from the initial pose and four random
+/// finger poses), commanded as one constant action for a 50-step episode from rho_0, ends within
+/// eps for at least 90 % of the goals. With GR's offset read unrotated in this hand's axes (the
+/// first builds' goals) the closest configuration misses the median goal by more than 2 eps.
+#[test]
+fn gr_goals_are_reached_within_eps_by_one_constant_action() {
+    let f = reach();
+    let mut env = f.make_reach().expect("env");
+    let eps = f.config().eps;
+    let ik = InverseKinematics::new(f.model(), upright());
+    let initial = REACH_INITIAL_POSE.map(f64::from);
+    let mut rng = rsa_core::stream(11, "gr-feasibility");
+    let closest = |goal: &[f32], rng: &mut rsa_core::Rng| {
+        let g: Vec<f64> = goal.iter().map(|&v| f64::from(v)).collect();
+        let mut starts = vec![initial];
+        for _ in 0..4 {
+            let mut q = random_configuration(f.model(), rng);
+            q[..2].copy_from_slice(&initial[..2]);
+            starts.push(q);
+        }
+        ik.closest(&g, &starts)
+    };
+    let mut reached = Vec::new();
+    for _ in 0..40 {
+        let goal = env.sample_goal(&mut rng);
+        let action = f.model().action_for(&closest(&goal, &mut rng).q);
+        env.manual_reset(&mut rng).expect("reset");
+        for _ in 0..50 {
+            env.step(&action).expect("step");
+        }
+        reached.push(f.spec().success.distance(&env.observe().achieved_goal, &goal));
+    }
+    let unrotated = HandReachConfig { meeting_offset: GR_WORLD_MEETING_OFFSET, ..HandReachConfig::default() };
+    let old = HandReachFactory::new("hand-reach", unrotated).expect("factory").make_reach().expect("env");
+    let mut missed: Vec<f64> =
+        (0..40).map(|_| closest(&old.sample_goal(&mut rng), &mut rng).distance).collect();
+    reached.sort_by(f32::total_cmp);
+    missed.sort_by(f64::total_cmp);
+    let within = reached.iter().filter(|&&d| d < eps).count();
+    eprintln!(
+        "GR goals: {within} of 40 within eps, median {:.4} m, worst {:.4} m; unrotated offset: kinematic median {:.4} m",
+        reached[20], reached[39], missed[20]
+    );
+    assert!(within >= 36, "only {within} of 40 GR goals reached within {eps} m: {reached:?}");
+    assert!(
+        missed[20] > 2.0 * f64::from(eps),
+        "the unrotated meeting point is in reach after all: {missed:?}"
+    );
 }

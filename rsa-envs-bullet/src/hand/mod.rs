@@ -8,6 +8,7 @@ mod hand_drive;
 mod hand_model;
 mod hand_scene;
 mod hand_sim;
+mod inverse_kinematics;
 mod kinematics;
 mod manipulate_config;
 mod manipulate_env;
@@ -27,12 +28,15 @@ pub use hand_model::{
     Actuator, Fingertip, HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandJoint, HandModel, LinkShape,
 };
 pub use hand_scene::hand_scene;
+pub use inverse_kinematics::{ClosestConfiguration, InverseKinematics};
 pub use kinematics::{Frame, fingertips, link_frames};
 pub use manipulate_config::{HandManipulateConfig, MANIPULATE_INITIAL_POSE};
 pub use manipulate_env::HandManipulate;
 pub use manipulate_factory::{HAND_MANIPULATE_STATE_DIM, HandManipulateFactory};
 pub use palm::{palm_face_lowest_z, palm_frame};
-pub use reach_config::{HandReachConfig, REACH_INITIAL_POSE, ReachGoals};
+pub use reach_config::{
+    GR_MEETING_OFFSET, GR_WORLD_MEETING_OFFSET, HandReachConfig, REACH_INITIAL_POSE, ReachGoals,
+};
 pub use reach_env::HandReach;
 pub use reach_factory::{HAND_REACH_STATE_DIM, HandReachFactory};
 pub use rotation::{Quat, Vec3};

@@ -15,6 +15,17 @@ pub const REACH_INITIAL_POSE: [f32; HAND_JOINTS] = [
     0.004, 0.551, -0.015, -0.002, -0.789, // thumb
 ];
 
+/// GR's meeting-point offset `(0, -0.09, 0.05)` (`reach.py`) is in MuJoCo's world axes, where the
+/// hand mount is turned by euler (pi/2, 0, pi) (`robot.xml`): the fingers point along world -y and
+/// the palm faces world +z. This hand stands upright (fingers +z, palm side -y), so the same point,
+/// 9 cm along the fingers and 5 cm out of the palm, is `(0, -0.05, 0.09)` here.
+pub const GR_MEETING_OFFSET: [f32; 3] = [0.0, -0.05, 0.09];
+
+/// GR's offset read in this hand's axes unrotated (the default until issue #16's feasibility
+/// check): 9 cm out of the palm and 5 cm along the fingers, beyond the thumb's and the fingers'
+/// reach (the closest configuration misses the median goal by 0.035 m; docs/results.md).
+pub const GR_WORLD_MEETING_OFFSET: [f32; 3] = [0.0, -0.09, 0.05];
+
 /// HandReach's goal distribution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -43,7 +54,9 @@ pub struct HandReachConfig {
     /// The goal distribution rho_g (default: `gr`, GR's `_sample_goal`; see [`ReachGoals`]).
     pub goals: ReachGoals,
     /// GR's meeting point of the thumb and the chosen finger, relative to the palm frame's origin,
-    /// in world axes, in metres (default: (0, -0.09, 0.05), GR).
+    /// in the hand's base axes (fingers +z, palm side -y), in metres (default:
+    /// [`GR_MEETING_OFFSET`] = (0, -0.05, 0.09): GR's (0, -0.09, 0.05) in this frame;
+    /// [`GR_WORLD_MEETING_OFFSET`] is the unrotated value of the first builds, out of reach).
     pub meeting_offset: [f32; 3],
     /// Standard deviation of the meeting point per axis in metres (default: 0.005, GR).
     pub meeting_noise: f32,
@@ -64,7 +77,7 @@ impl Default for HandReachConfig {
             eps: 0.01,
             initial_goal_probability: 0.1,
             goals: ReachGoals::Gr,
-            meeting_offset: [0.0, -0.09, 0.05],
+            meeting_offset: GR_MEETING_OFFSET,
             meeting_noise: 0.005,
             initial_pose: REACH_INITIAL_POSE,
             initial_noise: 0.1,
