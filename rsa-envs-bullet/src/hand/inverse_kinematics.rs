@@ -4,6 +4,8 @@
 
 use super::kinematics::{Frame, fingertips};
 use super::{HAND_ACTUATORS, HAND_FINGERTIPS, HAND_JOINTS, HandModel};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side};
 
 /// Fingertip coordinates.
 const TIPS: usize = 3 * HAND_FINGERTIPS;
@@ -93,20 +95,18 @@ impl<'a> InverseKinematics<'a> {
             (x[k] <= self.lo[k] + 1e-12 && grad[k] > 0.0) || (x[k] >= self.hi[k] - 1e-12 && grad[k] < 0.0)
         };
         let free: Vec<usize> = (0..HAND_ACTUATORS).filter(|&k| !pinned(k)).collect();
+        // The normal equations (J^T J + lambda I) d = -J^T r on the free angles: symmetric positive
+        // definite for lambda > 0, so a Cholesky solve.
         let n = free.len();
-        // The normal equations (J^T J + lambda I) d = -J^T r on the free angles, augmented.
-        let mut a = vec![vec![0.0; n + 1]; n];
-        for (row, (ar, &p)) in a.iter_mut().zip(&free).enumerate() {
-            for (c, &q) in free.iter().enumerate() {
-                ar[c] = (0..TIPS).map(|i| jac[i][p] * jac[i][q]).sum();
-            }
-            ar[row] += lambda;
-            ar[n] = -grad[p];
-        }
+        let normal = Mat::<f64>::from_fn(n, n, |a, b| {
+            (0..TIPS).map(|i| jac[i][free[a]] * jac[i][free[b]]).sum::<f64>()
+        }) + Mat::<f64>::identity(n, n) * faer::Scale(lambda);
+        let mut d = Mat::<f64>::from_fn(n, 1, |a, _| -grad[free[a]]);
         let mut out = *x;
-        if let Some(d) = solve(a) {
-            for (&k, dk) in free.iter().zip(d) {
-                out[k] = (x[k] + dk).clamp(self.lo[k], self.hi[k]);
+        if let Ok(llt) = normal.llt(Side::Lower) {
+            llt.solve_in_place(d.as_mut());
+            for (a, &k) in free.iter().enumerate() {
+                out[k] = (x[k] + d[(a, 0)]).clamp(self.lo[k], self.hi[k]);
             }
         }
         out
@@ -146,33 +146,6 @@ impl<'a> InverseKinematics<'a> {
         }
         ClosestConfiguration { q: self.q(&best.0), distance: best.1.sqrt() }
     }
-}
-
-/// Solves the augmented system `[A | b]` by Gaussian elimination with partial pivoting; `None` if
-/// singular.
-fn solve(mut a: Vec<Vec<f64>>) -> Option<Vec<f64>> {
-    let n = a.len();
-    for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if a[p][c].abs() < 1e-300 {
-            return None;
-        }
-        a.swap(c, p);
-        let (upper, lower) = a.split_at_mut(c + 1);
-        let pivot = &upper[c];
-        for row in lower {
-            let f = row[c] / pivot[c];
-            for (v, pv) in row[c..].iter_mut().zip(&pivot[c..]) {
-                *v -= f * pv;
-            }
-        }
-    }
-    let mut x = vec![0.0; n];
-    for i in (0..n).rev() {
-        let s: f64 = (i + 1..n).map(|k| a[i][k] * x[k]).sum();
-        x[i] = (a[i][n] - s) / a[i][i];
-    }
-    Some(x)
 }
 
 #[cfg(test)]
