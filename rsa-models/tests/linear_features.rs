@@ -27,6 +27,30 @@ fn rbf_grid_peaks_at_centres_and_normalises() {
 }
 
 #[test]
+fn rbf_grid_never_emits_subnormal_features() {
+    // A difference block as on the ant: 1 m spacing over [-10, 10] x [-6, 6]; far from a centre
+    // the Gaussian underflows into f32's subnormal range, which makes every later multiply on the
+    // feature ~40x slower (the IRLS Hessian took 3.6 s instead of 0.3 s at 32k pairs).
+    for normalize in [false, true] {
+        let m = RbfGrid::new(&[-10.0, -6.0], &[10.0, 6.0], &[20, 12], 1.0, normalize);
+        let mut out = vec![0.0; m.output_dim()];
+        let mut tiny_but_normal = 0;
+        for i in 0..=200 {
+            let x = -10.0 + 0.1 * i as f32;
+            m.map(&[x, -x * 0.6], &mut out);
+            for &v in &out {
+                assert!(v == 0.0 || v.is_normal(), "subnormal feature {v:e} at x = {x}");
+                tiny_but_normal += usize::from(v > 0.0 && v < 1e-10);
+            }
+            let near = out.iter().copied().fold(0.0f32, f32::max);
+            assert!(near > 0.1, "the nearest centre must still respond ({near} at x = {x})");
+        }
+        // The flush removes only what underflows: small normal values stay.
+        assert!(tiny_but_normal > 0);
+    }
+}
+
+#[test]
 fn polynomial_counts_and_values() {
     assert_eq!(Polynomial::count(2, 2), 6);
     assert_eq!(Polynomial::count(3, 3), 20);

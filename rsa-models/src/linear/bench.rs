@@ -37,6 +37,11 @@ pub struct LinearBenchReport {
     pub irls_fit: Timing,
     /// IRLS refit from zero weights (cold start).
     pub irls_fit_cold: Timing,
+    /// Warm IRLS refit with a difference block, at the ant's shape: the 5 x 3 pair features over a
+    /// 10 m x 6 m arena plus a 20 x 12 RBF grid of `m(s) - g` (496 features). Far from its centres
+    /// this block's Gaussians underflow; the timing shows that they are kept out of f32's
+    /// subnormal range (with subnormal features this fit took ~9x as long).
+    pub irls_fit_difference: Timing,
     /// `LinearSf::update` on a window (feature map, LSTD matrix build and LU solve).
     pub lstd_update: Timing,
     /// The LSTD solve alone (`(A + ridge I) w = b` by LU at `d = 256`, plus its residual check).
@@ -90,6 +95,20 @@ fn synthetic_pairs(n: usize, rng: &mut rsa_core::Rng) -> (Vec<f32>, Vec<f32>, Ve
     (s, g, y)
 }
 
+/// The ant's estimator shape: 5 x 3 pair features over `[0, 10] x [0, 6]` and a 20 x 12
+/// difference grid over the derived box.
+fn difference_config() -> LogisticSieConfig {
+    let grid = |centres: [usize; 2]| RbfGridConfig { centres: centres.to_vec(), ..RbfGridConfig::default() };
+    let base = RbfGridConfig { width: 1.2, ..RbfGridConfig::over(&[0.0, 0.0], &[10.0, 6.0], &[5, 3]) };
+    let pair = super::PairConfig {
+        base: Box::new(FeatureMapConfig::RbfGrid(base)),
+        difference: Some(Box::new(FeatureMapConfig::RbfGrid(grid([20, 12])))),
+        ..super::PairConfig::default()
+    };
+    LogisticSieConfig { features: FeatureMapConfig::Pair(pair), ..LogisticSieConfig::default() }
+        .with_goal_box(&[0.0, 0.0], &[10.0, 6.0])
+}
+
 /// Runs the three timings (median of several repetitions). `quick` uses smaller sizes (for CI).
 pub fn run(quick: bool) -> LinearBenchReport {
     let mut rng = rsa_core::stream(0, "linear/bench");
@@ -108,6 +127,19 @@ pub fn run(quick: bool) -> LinearBenchReport {
     let irls_fit = time("irls_fit_warm", format!("n = {n_fit}, d = {d}"), reps, || {
         let _ = warm.fit(batch);
     });
+
+    let n_diff = if quick { 5_000 } else { 32_000 };
+    let (s2, g2): (Vec<f32>, Vec<f32>) =
+        (s.iter().map(|v| 2.0 * v).collect(), g.iter().map(|v| 2.0 * v).collect());
+    let mut diff_sie = difference_config().init(4, 2, 0).expect("bench difference SIE config is valid");
+    let dd = diff_sie.feature_dim();
+    let diff_batch =
+        PairBatch { n: n_diff, states: &s2[..n_diff * 4], goals: &g2[..n_diff * 2], labels: &y[..n_diff] };
+    let _ = diff_sie.fit(diff_batch);
+    let irls_fit_difference =
+        time("irls_fit_difference_warm", format!("n = {n_diff}, d = {dd}"), reps, || {
+            let _ = diff_sie.fit(diff_batch);
+        });
 
     // LSTD at d = 256: a 16 x 16 RBF grid of positions.
     let n_sf = if quick { 2_000 } else { 20_000 };
@@ -176,6 +208,7 @@ pub fn run(quick: bool) -> LinearBenchReport {
         threads: faer::get_global_parallelism().degree(),
         irls_fit,
         irls_fit_cold,
+        irls_fit_difference,
         lstd_update,
         lstd_solve,
         score_candidates,

@@ -22,6 +22,14 @@ pub const RBF_MAX_DIM: usize = 8;
 /// Largest number of centres along one dimension.
 pub const RBF_MAX_CENTRES: usize = 64;
 
+/// `-ln` of the smallest normal f32 (`f32::MIN_POSITIVE = exp(-87.34)`), rounded down.
+const UNDERFLOW_EXPONENT: f32 = 87.0;
+
+/// `v`, or zero where `v` would be a subnormal f32.
+fn flush_subnormal(v: f32) -> f32 {
+    if v.abs() < f32::MIN_POSITIVE { 0.0 } else { v }
+}
+
 impl RbfGrid {
     /// A grid with `centres[d]` centres along dimension `d` of `[low, high]`; `width` is sigma in
     /// units of the centre spacing. Arguments are assumed validated by [`crate::linear::FeatureMapConfig`].
@@ -44,12 +52,17 @@ impl RbfGrid {
     /// Maps one row: per-dimension Gaussian factors, then their tensor product.
     fn map_row(&self, x: &[f32], out: &mut [f32]) {
         let dims = self.low.len();
+        // A factor below `exp(-UNDERFLOW_EXPONENT / dims)` is flushed to zero, so that every
+        // product of `dims` factors is zero or a normal f32: subnormal features make every later
+        // multiply on them (the IRLS Hessian, the scores) take a microcode assist, ~40x slower.
+        let cut = UNDERFLOW_EXPONENT / dims as f32;
         let mut factors = [[0f32; RBF_MAX_CENTRES]; RBF_MAX_DIM];
         for d in 0..dims {
             for (k, f) in factors[d][..self.centres[d]].iter_mut().enumerate() {
                 let c = self.low[d] + (k as f32 + 0.5) * self.spacing[d];
                 let z = x[d] - c;
-                *f = (-z * z * self.inv_two_var[d]).exp();
+                let e = z * z * self.inv_two_var[d];
+                *f = if e < cut { (-e).exp() } else { 0.0 };
             }
         }
         // Last dimension varies fastest.
@@ -67,7 +80,7 @@ impl RbfGrid {
         if self.normalize {
             if sum > 1e-30 {
                 let inv = 1.0 / sum;
-                out.iter_mut().for_each(|o| *o *= inv);
+                out.iter_mut().for_each(|o| *o = flush_subnormal(*o * inv));
             } else {
                 // Far outside the box every factor underflows: fall back to the nearest centre.
                 out.iter_mut().for_each(|o| *o = 0.0);
