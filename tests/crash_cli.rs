@@ -342,3 +342,118 @@ fn compare_refuses_to_reuse_run_directories_unless_forced() {
     assert!(std::fs::read_to_string(old.join("config.toml")).expect("config").contains("[train]"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The last checkpoint step of a run directory.
+fn last_checkpoint(run: &Path) -> u64 {
+    std::fs::read_dir(run.join("checkpoints"))
+        .expect("checkpoints")
+        .filter_map(|e| {
+            e.ok()?.file_name().into_string().ok()?.strip_prefix("step_")?.strip_suffix(".ckpt")?.parse().ok()
+        })
+        .max()
+        .expect("a checkpoint")
+}
+
+#[test]
+fn an_interrupted_local_compare_goes_on_with_resume() {
+    let dir = tempdir("compare-resume");
+    let out = dir.join("cmp");
+    let cfg = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/compare/toy-room-trap.toml");
+    let out_s = out.to_str().expect("path");
+    let base: Vec<String> = [
+        "compare",
+        "--config",
+        cfg,
+        "--out",
+        out_s,
+        "--jobs",
+        "2",
+        "--set",
+        "compare.algorithms=[\"rsa\",\"lnt\"]",
+        "--set",
+        "compare.seeds=[0]",
+        "--set",
+        "forward_policy.actor.hidden=[8,8]",
+        "--set",
+        "forward_policy.critic.hidden=[8,8]",
+        "--set",
+        "reset_policy.actor.hidden=[8,8]",
+        "--set",
+        "reset_policy.critic.hidden=[8,8]",
+        "--set",
+        "eval.episodes=4",
+        "--set",
+        "train.eval_every=100",
+        "--set",
+        "train.checkpoint_every=50",
+    ]
+    .map(String::from)
+    .to_vec();
+    let with = |extra: &[&str]| -> Vec<String> {
+        base.iter().cloned().chain(extra.iter().map(|s| s.to_string())).collect()
+    };
+    let args = with(&["--set", "train.steps=200000"]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (rsa_run, lnt_run) = (out.join("rsa").join("seed_0"), out.join("lnt").join("seed_0"));
+    let mut child = spawn(&args);
+    wait_for_checkpoint(&rsa_run, &mut child);
+    wait_for_checkpoint(&lnt_run, &mut child);
+    std::thread::sleep(Duration::from_millis(300));
+    signal(&child, "-INT");
+    let o = child.wait_with_output().expect("wait");
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("2 of 2 cells unfinished") && err.contains("--resume"), "{err}");
+    assert!(!out.join("summary.csv").exists(), "an interrupted sweep is not aggregated");
+    for run in [&rsa_run, &lnt_run] {
+        let events = std::fs::read_to_string(run.join("events.jsonl")).expect("events");
+        assert!(events.lines().last().expect("an event").contains("\"interrupted\""), "{}", run.display());
+    }
+
+    // Going on: both cells continue from their final checkpoints to a new end.
+    let end = last_checkpoint(&rsa_run).max(last_checkpoint(&lnt_run)) + 120;
+    let steps = format!("train.steps={end}");
+    let resume = with(&["--set", &steps, "--resume"]);
+    let resume: Vec<&str> = resume.iter().map(String::as_str).collect();
+    let o = rsa(&resume);
+    let err = text(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("0 cells done, 2 go on from a checkpoint, 0 start over"), "{err}");
+    for run in [&rsa_run, &lnt_run] {
+        assert_logs_clean(run);
+        let events = std::fs::read_to_string(run.join("events.jsonl")).expect("events");
+        assert!(events.contains("\"resumed\"") && events.contains("\"config_changed\""), "{}", run.display());
+        let metrics = std::fs::read_to_string(run.join("metrics.csv")).expect("metrics");
+        let last = metrics.lines().last().expect("row").split(',').next().expect("step").to_string();
+        assert_eq!(last, end.to_string(), "{}", run.display());
+    }
+    let csv = std::fs::read_to_string(out.join("summary.csv")).expect("aggregated");
+    assert!(csv.lines().count() > 1, "{csv}");
+
+    // Again: nothing left to do. A cell without a checkpoint starts over.
+    let o = rsa(&resume);
+    assert!(o.status.success() && text(&o.stderr).contains("2 cells done, 0 go on"), "{}", text(&o.stderr));
+    std::fs::remove_dir_all(lnt_run.join("checkpoints")).expect("rm");
+    let end2 = format!("train.steps={}", end + 60);
+    let more = with(&["--set", &end2, "--resume"]);
+    let more: Vec<&str> = more.iter().map(String::as_str).collect();
+    let o = rsa(&more);
+    let err = text(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("0 cells done, 1 go on from a checkpoint, 1 start over"), "{err}");
+    let events = std::fs::read_to_string(lnt_run.join("events.jsonl")).expect("events");
+    assert!(!events.contains("\"resumed\""), "the restarted cell ran from the start");
+
+    // A change a checkpoint cannot take is refused before anything runs, naming the key.
+    let bad = with(&["--set", &end2, "--set", "supervisor.patience=7", "--resume"]);
+    let bad: Vec<&str> = bad.iter().map(String::as_str).collect();
+    let o = rsa(&bad);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("supervisor.patience") && err.contains("cannot change on --resume"), "{err}");
+    // --resume and --force exclude each other.
+    let both = with(&["--resume", "--force"]);
+    let both: Vec<&str> = both.iter().map(String::as_str).collect();
+    assert_eq!(rsa(&both).status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use rsa_core::trainer::{Evaluator, Resumed, RunDir, Supervisor, Trainer};
+use rsa_core::trainer::{ConfigChange, Evaluator, Resumed, RunDir, Supervisor, Trainer};
 use rsa_core::{EnvFactory, TaskInfo, stream};
 
 use crate::{ExperimentConfig, PluginError, Registry};
@@ -61,5 +61,44 @@ impl Experiment {
             resumed = Some(trainer.resume_from(p).map_err(|e| PluginError::build("the resumed run", e))?);
         }
         Ok(Self { trainer, factory, task, resumed })
+    }
+
+    /// Reopens the run in `dir` to go on with `config`: the run's own `config.toml` with at most
+    /// the changes [`ExperimentConfig::resume_changes`] allows (more `train.steps`, say). Restores
+    /// the newest checkpoint that verifies (see [`Experiment::build`]), then writes the changed
+    /// `config.toml` and logs the changes as an event. Returns them too, for the caller to report.
+    pub fn resume(
+        config: &ExperimentConfig,
+        registry: &Registry,
+        dir: &Path,
+    ) -> Result<(Self, Vec<ConfigChange>), PluginError> {
+        let old = Self::saved_config(registry, dir)?;
+        let changes = config.resume_changes(&old)?;
+        let mut exp = Self::build(config, registry, Some(dir), true)?;
+        if let Some(r) = &exp.resumed
+            && config.train.steps <= r.env_step
+            && !changes.is_empty()
+        {
+            return Err(PluginError::invalid(
+                "train.steps",
+                config.train.steps,
+                format!("more than the checkpoint's env step {} to train on", r.env_step),
+            ));
+        }
+        if !changes.is_empty() {
+            RunDir::write_config(dir, &config.to_toml()?)
+                .map_err(|e| PluginError::build("the run's config.toml", e))?;
+            exp.trainer
+                .log_config_changes(changes.clone())
+                .map_err(|e| PluginError::build("the run's events.jsonl", e))?;
+        }
+        Ok((exp, changes))
+    }
+
+    /// The config a run directory was trained with (its `config.toml`).
+    pub fn saved_config(registry: &Registry, dir: &Path) -> Result<ExperimentConfig, PluginError> {
+        let p = dir.join("config.toml");
+        let text = std::fs::read_to_string(&p).map_err(|e| PluginError::build(p.display().to_string(), e))?;
+        ExperimentConfig::load(&text, &[], registry)
     }
 }

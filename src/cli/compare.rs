@@ -8,7 +8,9 @@ use clap::{Args, ValueEnum};
 use rsa::core::trainer::RunDir;
 use rsa::plugins::Registry;
 use rsa::plugins::compare::slurm::{MANIFEST_FILE, SLURM_DIR, SlurmConfig, SweepManifest};
-use rsa::plugins::compare::{CompareConfig, ComparePlan, RunOutcome, aggregate_dir, run_plan};
+use rsa::plugins::compare::{
+    CompareConfig, ComparePlan, RunOutcome, aggregate_dir, resume_plan, run_plan_until,
+};
 
 use super::{CliError, compare_slurm};
 
@@ -47,6 +49,11 @@ pub struct CompareArgs {
     /// Delete run directories of an earlier compare in `--out` first (they are refused otherwise).
     #[arg(long)]
     pub force: bool,
+    /// Go on with an earlier local compare in `--out` (same config and `--set`s; more
+    /// `train.steps` is allowed): finished cells are kept, the others continue from their newest
+    /// checkpoint, or start over if they have none.
+    #[arg(long, conflicts_with_all = ["force", "aggregate", "status", "resubmit"])]
+    pub resume: bool,
     /// Where the runs execute: here, or as a Slurm job array.
     #[arg(long, value_enum, default_value_t = Backend::Local)]
     pub backend: Backend,
@@ -196,10 +203,32 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("compare_{task}")));
     let plan = cfg.plan(registry, &out)?;
     if args.backend == Backend::Slurm {
+        if args.resume {
+            return Err(CliError::Failed(
+                "--resume goes on with a local compare; a Slurm sweep goes on with --resubmit DIR".into(),
+            ));
+        }
         cfg.compare.slurm = args.slurm.apply(cfg.compare.slurm.clone(), args.jobs)?;
         return compare_slurm::submit(registry, args, &cfg, &plan, &text, &out, &task);
     }
-    clear_earlier(&plan, &out, args.force)?;
+    let plan = if args.resume {
+        if out.join(MANIFEST_FILE).is_file() {
+            return Err(CliError::Failed(format!(
+                "{} holds a Slurm sweep ({MANIFEST_FILE}); it goes on with --resubmit {}",
+                out.display(),
+                out.display()
+            )));
+        }
+        let (left, r) = resume_plan(plan, registry)?;
+        eprintln!(
+            "rsa compare --resume: {} cells done, {} go on from a checkpoint, {} start over (no checkpoint), {} new",
+            r.done, r.resumed, r.restarted, r.fresh
+        );
+        left
+    } else {
+        clear_earlier(&plan, &out, args.force)?;
+        plan
+    };
     std::fs::create_dir_all(&out).map_err(|e| CliError::io(&out, e))?;
     let p = out.join("compare.toml");
     std::fs::write(&p, &text).map_err(|e| CliError::io(&p, e))?;
@@ -212,6 +241,10 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
         out.display()
     );
     let report = |o: &RunOutcome, n: usize, total: usize| match &o.result {
+        Ok(s) if s.interrupted => eprintln!(
+            "[{n}/{total}] {} seed {}: interrupted at env step {} (checkpoint written)",
+            o.algorithm, o.seed, s.env_steps
+        ),
         Ok(s) => eprintln!(
             "[{n}/{total}] {} seed {}: success {:.1}%, manual resets {}, {:.0} s",
             o.algorithm,
@@ -222,7 +255,16 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
         ),
         Err(e) => eprintln!("[{n}/{total}] {} seed {}: FAILED: {e}", o.algorithm, o.seed),
     };
-    let outcomes = run_plan(&plan, registry, &report);
+    let stop = super::train::stop_on_signals();
+    let outcomes = run_plan_until(&plan, registry, Some(std::sync::Arc::clone(&stop)), &report);
+    if stop.load(std::sync::atomic::Ordering::SeqCst) {
+        let finished = outcomes.iter().filter(|o| o.result.as_ref().is_ok_and(|s| !s.interrupted)).count();
+        return Err(CliError::CompareInterrupted {
+            unfinished: plan.runs.len() - finished,
+            total: plan.runs.len(),
+            out: out.display().to_string(),
+        });
+    }
     let title = args.title.clone().unwrap_or(task);
     write_aggregate(&out, &plan.algorithms, &title)?;
     let failed: Vec<String> = outcomes

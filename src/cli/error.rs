@@ -42,6 +42,19 @@ pub enum CliError {
         /// The run directory.
         dir: String,
     },
+    /// SIGINT or SIGTERM stopped a local `rsa compare`; its running cells wrote checkpoints.
+    #[error(
+        "interrupted: {unfinished} of {total} cells unfinished (the running ones wrote checkpoints); \
+         go on with the same command plus --resume (into {out})"
+    )]
+    CompareInterrupted {
+        /// Cells not finished.
+        unfinished: usize,
+        /// Cells of this invocation.
+        total: usize,
+        /// The compare directory.
+        out: String,
+    },
     /// Standard output was closed (e.g. by `| head`): the command ends quietly.
     #[error("standard output closed")]
     BrokenPipe,

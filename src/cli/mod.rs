@@ -167,7 +167,7 @@ pub fn exit_code(result: &Result<(), CliError>) -> ExitCode {
     match result {
         Ok(()) | Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
         // 130 = 128 + SIGINT, what a shell reports for a job stopped by Ctrl-C.
-        Err(CliError::Interrupted { .. }) => ExitCode::from(130),
+        Err(CliError::Interrupted { .. } | CliError::CompareInterrupted { .. }) => ExitCode::from(130),
         Err(_) => ExitCode::from(2),
     }
 }

@@ -69,13 +69,12 @@ fn overrides(args: &ConfigArgs) -> Vec<String> {
 /// Trains, printing a progress bar and a summary, in a rayon pool of the config's `threads`.
 /// SIGINT/SIGTERM stop after the current step with a final checkpoint; a second one exits at once.
 pub fn train(registry: &Registry, args: &TrainArgs) -> Result<(), CliError> {
-    let (cfg, out, old) = match &args.resume {
+    let (cfg, out, resume) = match &args.resume {
         Some(dir) => {
             let p = dir.join("config.toml");
             let text = read_config_file(&p)?;
-            let old = ExperimentConfig::load(&text, &[], registry)?;
             let cfg = ExperimentConfig::load(&text, &overrides(&args.config), registry)?;
-            (cfg, dir.clone(), Some(old))
+            (cfg, dir.clone(), true)
         }
         None => {
             let cfg = load_config(registry, &args.config)?;
@@ -87,11 +86,11 @@ pub fn train(registry: &Registry, args: &TrainArgs) -> Result<(), CliError> {
                 std::fs::remove_dir_all(&out).map_err(|e| CliError::io(&out, e))?;
                 eprintln!("removed the run in {} (--force)", out.display());
             }
-            (cfg, out, None)
+            (cfg, out, false)
         }
     };
     let threads = cfg.threads;
-    rsa::plugins::in_run_threads(threads, move || train_in(registry, args, cfg, out, old))?
+    rsa::plugins::in_run_threads(threads, move || train_in(registry, args, cfg, out, resume))?
 }
 
 /// The body of [`train`], inside the run's thread pool.
@@ -100,13 +99,13 @@ fn train_in(
     args: &TrainArgs,
     cfg: ExperimentConfig,
     out: PathBuf,
-    old: Option<ExperimentConfig>,
+    resume: bool,
 ) -> Result<(), CliError> {
-    let changes = match &old {
-        Some(old) => cfg.resume_changes(old)?,
-        None => vec![],
+    let (mut exp, changes) = if resume {
+        Experiment::resume(&cfg, registry, &out)?
+    } else {
+        (Experiment::build(&cfg, registry, Some(&out), false)?, vec![])
     };
-    let mut exp = Experiment::build(&cfg, registry, Some(&out), old.is_some())?;
     if let Some(r) = &exp.resumed {
         for (p, why) in &r.skipped {
             eprintln!("skipped checkpoint {}: {why} (renamed to *.ckpt.bad)", p.display());
@@ -124,21 +123,9 @@ fn train_in(
                 "warning: the task's state could not be replayed exactly; the run goes on from its saved observation"
             );
         }
-        if cfg.train.steps <= r.env_step && !changes.is_empty() {
-            return Err(PluginError::invalid(
-                "train.steps",
-                cfg.train.steps,
-                format!("more than the checkpoint's env step {} to train on", r.env_step),
-            )
-            .into());
-        }
     }
-    if !changes.is_empty() {
-        RunDir::write_config(&out, &cfg.to_toml()?)?;
-        for c in &changes {
-            eprintln!("config {}: {} -> {} (recorded in config.toml and events.jsonl)", c.key, c.from, c.to);
-        }
-        exp.trainer.log_config_changes(changes)?;
+    for c in &changes {
+        eprintln!("config {}: {} -> {} (recorded in config.toml and events.jsonl)", c.key, c.from, c.to);
     }
     exp.trainer.set_stop_flag(stop_on_signals());
     let start = exp.trainer.env_step();
@@ -167,7 +154,7 @@ fn train_in(
 
 /// A flag set by the first SIGINT/SIGTERM (the trainer then stops after the current step); the
 /// second exits at once with code 130.
-fn stop_on_signals() -> Arc<AtomicBool> {
+pub(super) fn stop_on_signals() -> Arc<AtomicBool> {
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
     let installed = ctrlc::set_handler(move || {

@@ -66,6 +66,9 @@ pub struct PlannedRun {
     pub config: ExperimentConfig,
     /// Its run directory.
     pub dir: PathBuf,
+    /// Go on from the newest checkpoint in `dir` instead of starting (`rsa compare --resume`;
+    /// the plan sets `false`).
+    pub resume: bool,
 }
 
 /// Every run, resolved and validated before anything starts.
@@ -184,7 +187,7 @@ impl CompareConfig {
             for &seed in &self.compare.seeds {
                 let config = self.experiment(a, seed, registry)?;
                 let dir = out.join(a).join(format!("seed_{seed}"));
-                runs.push(PlannedRun { algorithm: a.clone(), seed, config, dir });
+                runs.push(PlannedRun { algorithm: a.clone(), seed, config, dir, resume: false });
             }
         }
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());

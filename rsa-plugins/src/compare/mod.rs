@@ -5,10 +5,12 @@
 mod aggregate;
 mod compare_config;
 mod reset_causes;
+mod resume_plan;
 mod runner;
 pub mod slurm;
 
 pub use aggregate::{AlgorithmSummary, CompareSummary, SUMMARY_HEADER, SummaryRow, aggregate_dir};
 pub use compare_config::{CompareConfig, ComparePlan, CompareSection, PlannedRun};
 pub use reset_causes::{ResetCauses, causes_until, manual_resets};
-pub use runner::{RunOutcome, run_plan};
+pub use resume_plan::{ResumeReport, resume_plan};
+pub use runner::{RunOutcome, run_plan, run_plan_until};
