@@ -1,5 +1,6 @@
 //! Feature maps: shapes, values, determinism, and config validation.
 
+use approx::assert_abs_diff_eq;
 use rsa_core::{FeatureMap, ModelError};
 use rsa_models::linear::{
     FeatureMapConfig, IdentityConfig, PairConfig, Polynomial, PolynomialConfig, RandomFourierConfig, RbfGrid,
@@ -15,15 +16,16 @@ fn rbf_grid_peaks_at_centres_and_normalises() {
     m.map(&[2.5, 1.5], &mut out);
     let argmax = out.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i);
     assert_eq!(argmax, Some(7));
-    assert!((out.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+    assert_abs_diff_eq!(out.iter().sum::<f32>(), 1.0, epsilon = 1e-5);
     // Far outside the box the normalised map falls back to the nearest centre.
     m.map(&[1e6, -1e6], &mut out);
     assert_eq!(out[4 * 3], 1.0);
-    assert!((out.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+    assert_abs_diff_eq!(out.iter().sum::<f32>(), 1.0, epsilon = 1e-6);
     let un = RbfGrid::new(&[0.0], &[1.0], &[4], 1.0, false);
     let mut o = vec![0.0; 4];
     un.map(&[0.125], &mut o);
-    assert!((o[0] - 1.0).abs() < 1e-6 && o[1] < 1.0);
+    assert_abs_diff_eq!(o[0], 1.0, epsilon = 1e-6);
+    assert!(o[1] < 1.0);
 }
 
 #[test]
@@ -80,7 +82,7 @@ fn random_fourier_is_seeded_and_approximates_the_kernel() {
     assert_ne!(fa, fc, "another seed, other features");
     let k: f32 = fa[..4096].iter().zip(&fa[4096..]).map(|(p, q)| p * q).sum();
     let d2: f32 = (0..3).map(|i| (x[i] - x[3 + i]).powi(2)).sum();
-    assert!((k - (-d2 / 2.0).exp()).abs() < 0.05, "kernel {k} vs {}", (-d2 / 2.0).exp());
+    assert_abs_diff_eq!(k, (-d2 / 2.0).exp(), epsilon = 0.05);
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! LogisticSie: weight recovery, an independent scikit-learn reference, calibration, the default
 //! maze features, cross prediction, typed numeric failures and checkpoints.
 
+use approx::assert_abs_diff_eq;
 use rand::RngExt;
 use rsa_core::{Checkpoint, ModelError, PairBatch, ReachabilityEstimator, Rng};
 use rsa_models::linear::{FeatureMapConfig, IdentityConfig, LogisticSie, LogisticSieConfig};
@@ -41,7 +42,7 @@ fn recovers_generating_weights() {
     assert_eq!(stats.get("charts/sie_converged"), Some(1.0));
     println!("recovered {:?}", sie.weights());
     for (b, t) in sie.weights().iter().zip(&BETA) {
-        assert!((b - t).abs() < 0.12, "weights {:?} vs {:?}", sie.weights(), BETA);
+        assert_abs_diff_eq!(b, t, epsilon = 0.12);
     }
     // Warm start: refitting the same data converges at once.
     let again = sie.fit(PairBatch { n: y.len(), states: &s, goals: &g, labels: &y }).unwrap();
@@ -86,7 +87,7 @@ fn matches_scikit_learn() {
     let gap = sie.weights().iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     println!("max |beta - beta_sklearn| = {gap:.2e}");
     for (a, b) in sie.weights().iter().zip(&reference) {
-        assert!((a - b).abs() < 1e-5, "ours {:?} vs sklearn {:?}", sie.weights(), reference);
+        assert_abs_diff_eq!(a, b, epsilon = 1e-5);
     }
 }
 
@@ -192,12 +193,7 @@ fn predict_cross_matches_pairwise_predict() {
         for i in 0..n_s {
             let mut p = [0.0f32];
             sie.predict(&states[i * 4..i * 4 + 4], &goals[j * 2..j * 2 + 2], &mut p);
-            assert!(
-                (p[0] - cross[j * n_s + i]).abs() < 1e-5,
-                "({i}, {j}): {} vs {}",
-                p[0],
-                cross[j * n_s + i]
-            );
+            assert_abs_diff_eq!(p[0], cross[j * n_s + i], epsilon = 1e-5);
         }
     }
 }
@@ -225,7 +221,7 @@ fn class_balancing_raises_the_minority_class() {
         p.iter().sum::<f32>() / p.len() as f32
     };
     let (mp, mb) = (mean(&mut plain), mean(&mut balanced));
-    assert!((mp - rate).abs() < 0.01, "unbalanced mean {mp} vs base rate {rate}");
+    assert_abs_diff_eq!(mp, rate, epsilon = 0.01);
     assert!(mb > 0.3 && mb > 5.0 * mp, "balanced mean {mb}, unbalanced {mp}");
 }
 

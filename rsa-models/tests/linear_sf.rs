@@ -1,6 +1,7 @@
 //! LinearSf: LSTD equals the closed form on a Markov chain, separates the trap of the toy room,
 //! fails with typed errors and recovers, and checkpoints bit-exactly.
 
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use rand::RngExt;
 use rsa_core::testing::{PointRoom, PointRoomConfig};
 use rsa_core::{Checkpoint, Env, ModelError, SfBatch, SuccessorFeatures};
@@ -111,21 +112,13 @@ fn lstd_equals_the_closed_form_on_a_markov_chain() {
         sf.update(batch(&c)).unwrap();
         let (w, psi_bar) = sf.weights();
         for s in 0..4 {
-            assert!(
-                (psi_bar + w[s] - exact[s]).abs() < 1e-9,
-                "state {s}: {} vs {}",
-                psi_bar + w[s],
-                exact[s]
-            );
+            assert_abs_diff_eq!(psi_bar + w[s], exact[s], epsilon = 1e-9);
         }
         let eye: Vec<f32> = (0..16).map(|i| if i % 5 == 0 { 1.0 } else { 0.0 }).collect();
         let mut psi = [0.0f32; 4];
         sf.predict(&eye, &[0.0; 4], &mut psi);
         for s in 0..4 {
-            assert!(
-                (f64::from(psi[s]) - exact[s]).abs() < 1e-6 * exact[s].abs().max(1.0),
-                "{psi:?} vs {exact:?}"
-            );
+            assert_relative_eq!(f64::from(psi[s]), exact[s], epsilon = 1e-6, max_relative = 1e-6);
         }
     }
 }
@@ -141,7 +134,7 @@ fn forgetting_on_a_stationary_stream_reaches_the_same_solution() {
     }
     let (w, psi_bar) = sf.weights();
     for s in 0..4 {
-        assert!((psi_bar + w[s] - exact[s]).abs() < 1e-9);
+        assert_abs_diff_eq!(psi_bar + w[s], exact[s], epsilon = 1e-9);
     }
 }
 
