@@ -276,9 +276,38 @@ fn flips_are_reported_as_events_and_are_not_irreversible() {
     assert_eq!(flips as u64, env.flips());
     assert!(flips >= 1, "events {events:?}");
     assert!(!env.is_irreversible(), "a flip is not irreversible");
+    assert_eq!(env.is_irreversible_state(&env.observe().state), Some(false));
     let mut more = Vec::new();
     env.drain_events(&mut more);
     assert!(more.is_empty(), "drained events are gone");
+}
+
+#[test]
+fn with_flip_is_irreversible_a_flipped_ant_is_irreversible_and_an_upright_one_is_not() {
+    let cfg = AntConfig { flip_is_irreversible: true, ..AntConfig::default().with_cell_size(2.0) };
+    let f = AntFactory::new("ant-open", cfg).expect("ant-open");
+    let mut env = f.make_ant().expect("env");
+    let upright = env.nominal_start();
+    env.set_state(&upright).expect("upright");
+    assert!(!env.is_irreversible() && env.is_irreversible_state(&env.observe().state) == Some(false));
+    // On its back: turned 180 degrees about x.
+    let mut back = upright.clone();
+    back[2] = 0.4;
+    back[3..7].copy_from_slice(&[1.0, 0.0, 0.0, 0.0]);
+    env.set_state(&back).expect("on its back");
+    for _ in 0..20 {
+        env.step(&[0.0; 8]).expect("step");
+    }
+    assert!(env.is_flipped(), "up_z = {}", env.up_z());
+    assert!(env.is_irreversible(), "flipped counts as irreversible with the option");
+    assert_eq!(env.is_irreversible_state(&env.observe().state), Some(true), "and the state says so");
+    // The state rule and the env agree on a tilt either side of the threshold (90 degrees).
+    for (deg, flipped) in [(60.0f32, false), (120.0, true)] {
+        let half = deg.to_radians() / 2.0;
+        let mut s = upright.clone();
+        s[3..7].copy_from_slice(&[half.sin(), 0.0, 0.0, half.cos()]);
+        assert_eq!(env.is_irreversible_state(&s), Some(flipped), "{deg} degrees");
+    }
 }
 
 #[test]

@@ -9,12 +9,14 @@ const RESOLVED: &str = include_str!("fixtures/resolved-defaults.toml");
 /// Fields added to a config type after the fixtures were recorded, as `(marker, field)`: a table
 /// holding `marker` (SAC's `actor`, RSA's `sie_hindsight`, the ant's `gear`) gained `field`. They are removed before
 /// comparing, so the fixtures keep recording what main resolved before presets.
-const ADDED_SINCE_FIXTURES: [(&str, &str); 5] = [
+const ADDED_SINCE_FIXTURES: [(&str, &str); 7] = [
     ("actor", "normalize_inputs"),
     ("actor", "input_clip"),
     ("sie_hindsight", "sie_label_aborts"),
+    ("sie_hindsight", "sie_hindsight_window"),
     ("gear", "pit_drag"),
     ("gear", "pit_joint_drag"),
+    ("gear", "flip_is_irreversible"),
 ];
 
 /// `table` without the fields of [`ADDED_SINCE_FIXTURES`], at every depth.

@@ -81,6 +81,11 @@ pub struct AntConfig {
     /// The ant counts as flipped while the z component of the torso's up vector is below this
     /// (default: 0.0: tilted past horizontal).
     pub flip_up_z: f32,
+    /// A flipped ant (see `flip_up_z`) counts as irreversible for the supervisor and the
+    /// diagnostics (default: false: ../shared/ENV_SPECS.md reports a flip as an event only). Our
+    /// Bullet ant was never righted once flipped in three reset-free RSA runs on AntOpen
+    /// (docs/results.md), so without this a flip ends a reset-free run's learning.
+    pub flip_is_irreversible: bool,
     /// Non-adjacent ant parts collide with each other (default: false: GR's ant geoms have
     /// conaffinity 0 and never collide with each other).
     pub self_collision: bool,
@@ -128,6 +133,7 @@ impl Default for AntConfig {
             goal_margin: 0.5,
             nominal_cell: [3, 1],
             flip_up_z: 0.0,
+            flip_is_irreversible: false,
             self_collision: false,
             solver_iterations: 10,
             friction_directions: 2,

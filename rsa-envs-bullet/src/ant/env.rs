@@ -294,14 +294,20 @@ impl Env for AntEnv {
     /// pit (at least 1 m deep) is too deep for the legs to climb out.
     fn is_irreversible(&self) -> bool {
         let [x, y, z] = self.torso_pos();
-        z < 0.0 && self.shared.layout.over_pit(x, y)
+        (z < 0.0 && self.shared.layout.over_pit(x, y))
+            || (self.shared.cfg.flip_is_irreversible && self.flipped)
     }
 
-    /// As [`Env::is_irreversible`], from the state's torso position (`state[0..3]`). `None` for
-    /// a state of the wrong length.
+    /// As [`Env::is_irreversible`], from the state's torso position (`state[0..3]`) and
+    /// orientation (`state[3..7]`, the quaternion `x, y, z, w`). `None` for a state of the
+    /// wrong length.
     fn is_irreversible_state(&self, state: &[f32]) -> Option<bool> {
-        (state.len() == ANT_STATE_DIM)
-            .then(|| state[2] < 0.0 && self.shared.layout.over_pit(state[0], state[1]))
+        (state.len() == ANT_STATE_DIM).then(|| {
+            let in_pit = state[2] < 0.0 && self.shared.layout.over_pit(state[0], state[1]);
+            let (qx, qy) = (state[3], state[4]);
+            let up_z = 1.0 - 2.0 * (qx * qx + qy * qy);
+            in_pit || (self.shared.cfg.flip_is_irreversible && up_z < self.shared.cfg.flip_up_z)
+        })
     }
 
     /// Rebuilds the world (so what follows does not depend on the history) with the ant in the

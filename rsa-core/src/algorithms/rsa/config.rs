@@ -73,6 +73,10 @@ pub struct RsaConfig {
     /// Hindsight pairs `(s_t, m(s_{t'}), 1)`, `t' >= t`, added to `B_f` per state of a forward
     /// rollout (default: 1; 0 = the paper's labels only). See `end_forward`.
     pub sie_hindsight: usize,
+    /// How far ahead a hindsight pair's goal may lie: `t' <= t + sie_hindsight_window` (default:
+    /// 0 = anywhere in the rest of the rollout). A short window keeps early, meandering rollouts
+    /// from calling far goals reachable.
+    pub sie_hindsight_window: usize,
     /// Share of a timed-out forward rollout's states, from its start, labelled `e = 0` for `I`
     /// (default: 1.0, the paper's Eq. 3: every state). A state late in a failed rollout had only
     /// the rest of the horizon left, so its failure says little about reaching `g_k` from it
@@ -123,6 +127,7 @@ impl Default for RsaConfig {
             sie_refit_every: 500,
             sie_warmup: 500,
             sie_hindsight: 1,
+            sie_hindsight_window: 0,
             sie_failure_prefix: 1.0,
             sie_label_aborts: true,
             bonus_scale: 1.0,

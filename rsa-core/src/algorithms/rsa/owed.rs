@@ -40,11 +40,14 @@ pub(super) struct EndedRollout {
 
 impl EndedRollout {
     /// Pushes the rollout's pairs into `b_f`: `(s_t, g_k, e)` for its labelled prefix, and
-    /// `hindsight` pairs per state `(s_t, m(s_{t'}), 1)` with `t' >= t` drawn uniformly.
+    /// `hindsight` pairs per state `(s_t, m(s_{t'}), 1)` with `t' >= t` drawn uniformly (and
+    /// `t' <= t + window` unless `window` is 0).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn label(
         &self,
         b_f: &mut LabelledPairs,
         hindsight: usize,
+        window: usize,
         sd: usize,
         gd: usize,
         rng: &mut Rng,
@@ -58,8 +61,9 @@ impl EndedRollout {
             return;
         }
         for t in 0..len {
+            let end = if window == 0 { len } else { len.min(t + window + 1) };
             for _ in 0..hindsight {
-                let t2 = rng.random_range(t..len);
+                let t2 = rng.random_range(t..end);
                 b_f.push(&self.states[t * sd..(t + 1) * sd], &self.achieved[t2 * gd..(t2 + 1) * gd], 1.0);
             }
         }
@@ -108,7 +112,8 @@ impl Rsa {
             });
         }
         let (sd, gd) = (self.task.spec.state_dim, self.task.spec.goal_dim);
-        r.label(&mut self.b_f, self.cfg.sie_hindsight, sd, gd, &mut self.rng);
+        let (k, window) = (self.cfg.sie_hindsight, self.cfg.sie_hindsight_window);
+        r.label(&mut self.b_f, k, window, sd, gd, &mut self.rng);
         self.pi_f.end_rollout();
     }
 }

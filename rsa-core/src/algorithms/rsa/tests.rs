@@ -358,6 +358,32 @@ fn every_forward_state_also_gets_a_hindsight_pair_reached_later_in_its_rollout()
     assert_eq!(agent.b_f.len(), 2);
 }
 
+#[test]
+fn a_hindsight_window_keeps_hindsight_goals_near_their_state() {
+    let cfg = RsaConfig { sie_hindsight: 4, sie_hindsight_window: 2, ..RsaConfig::default() };
+    let (mut agent, _env) = rsa(cfg, 0.3, 2.0);
+    // A failed 12-step rollout: states s_t = (t, 0), achieved goals m(s_{t+1}) = (t + 1, 0).
+    agent.cur.g_k = vec![9.0, 9.0];
+    agent.cur.rollout = (0..12).flat_map(|t| [t as f32, 0.0]).collect();
+    agent.cur.rollout_ag = (0..12).flat_map(|t| [t as f32 + 1.0, 0.0]).collect();
+    agent.end_forward(Outcome::Failed { final_achieved: vec![12.0, 0.0] }, Some(&[12.0, 0.0]), None);
+    agent.pay_owed_learning();
+    let n = agent.b_f.len();
+    assert_eq!(n, 12 * (1 + 4));
+    let b = agent.b_f.window(n);
+    let mut ahead = std::collections::BTreeSet::new();
+    for i in 0..n {
+        let (s, g) = (&b.states[2 * i..2 * i + 2], &b.goals[2 * i..2 * i + 2]);
+        if g != [9.0, 9.0] {
+            // m(s_{t'}) = t' + 1 with t <= t' <= t + 2.
+            let k = g[0] - s[0];
+            assert!((1.0..=3.0).contains(&k), "({s:?}, {g:?}) lies {k} steps ahead, beyond the window");
+            ahead.insert(k as i32);
+        }
+    }
+    assert_eq!(ahead.into_iter().collect::<Vec<_>>(), vec![1, 2, 3], "every offset in the window is drawn");
+}
+
 /// A running forward rollout of `len` states `(t, 0)` towards the goal `(9, 9)`, each step
 /// reaching `(t + 1, 0)`.
 fn given_rollout(agent: &mut Rsa, len: usize) {
