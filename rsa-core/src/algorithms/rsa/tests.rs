@@ -363,9 +363,7 @@ fn a_hindsight_window_keeps_hindsight_goals_near_their_state() {
     let cfg = RsaConfig { sie_hindsight: 4, sie_hindsight_window: 2, ..RsaConfig::default() };
     let (mut agent, _env) = rsa(cfg, 0.3, 2.0);
     // A failed 12-step rollout: states s_t = (t, 0), achieved goals m(s_{t+1}) = (t + 1, 0).
-    agent.cur.g_k = vec![9.0, 9.0];
-    agent.cur.rollout = (0..12).flat_map(|t| [t as f32, 0.0]).collect();
-    agent.cur.rollout_ag = (0..12).flat_map(|t| [t as f32 + 1.0, 0.0]).collect();
+    given_rollout(&mut agent, 12);
     agent.end_forward(Outcome::Failed { final_achieved: vec![12.0, 0.0] }, Some(&[12.0, 0.0]), None);
     agent.pay_owed_learning();
     let n = agent.b_f.len();
