@@ -343,6 +343,11 @@ fn compare_refuses_to_reuse_run_directories_unless_forced() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `base` followed by `extra`.
+fn with<'a>(base: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
+    base.iter().chain(extra).copied().collect()
+}
+
 /// The last checkpoint step of a run directory.
 fn last_checkpoint(run: &Path) -> u64 {
     std::fs::read_dir(run.join("checkpoints"))
@@ -360,7 +365,7 @@ fn an_interrupted_local_compare_goes_on_with_resume() {
     let out = dir.join("cmp");
     let cfg = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/compare/toy-room-trap.toml");
     let out_s = out.to_str().expect("path");
-    let base: Vec<String> = [
+    let base = [
         "compare",
         "--config",
         cfg,
@@ -386,14 +391,8 @@ fn an_interrupted_local_compare_goes_on_with_resume() {
         "train.eval_every=100",
         "--set",
         "train.checkpoint_every=50",
-    ]
-    .map(String::from)
-    .to_vec();
-    let with = |extra: &[&str]| -> Vec<String> {
-        base.iter().cloned().chain(extra.iter().map(|s| s.to_string())).collect()
-    };
-    let args = with(&["--set", "train.steps=200000"]);
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    ];
+    let args = with(&base, &["--set", "train.steps=200000"]);
     let (rsa_run, lnt_run) = (out.join("rsa").join("seed_0"), out.join("lnt").join("seed_0"));
     let mut child = spawn(&args);
     wait_for_checkpoint(&rsa_run, &mut child);
@@ -413,8 +412,7 @@ fn an_interrupted_local_compare_goes_on_with_resume() {
     // Going on: both cells continue from their final checkpoints to a new end.
     let end = last_checkpoint(&rsa_run).max(last_checkpoint(&lnt_run)) + 120;
     let steps = format!("train.steps={end}");
-    let resume = with(&["--set", &steps, "--resume"]);
-    let resume: Vec<&str> = resume.iter().map(String::as_str).collect();
+    let resume = with(&base, &["--set", &steps, "--resume"]);
     let o = rsa(&resume);
     let err = text(&o.stderr);
     assert!(o.status.success(), "{err}");
@@ -435,9 +433,7 @@ fn an_interrupted_local_compare_goes_on_with_resume() {
     assert!(o.status.success() && text(&o.stderr).contains("2 cells done, 0 go on"), "{}", text(&o.stderr));
     std::fs::remove_dir_all(lnt_run.join("checkpoints")).expect("rm");
     let end2 = format!("train.steps={}", end + 60);
-    let more = with(&["--set", &end2, "--resume"]);
-    let more: Vec<&str> = more.iter().map(String::as_str).collect();
-    let o = rsa(&more);
+    let o = rsa(&with(&base, &["--set", &end2, "--resume"]));
     let err = text(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("0 cells done, 1 go on from a checkpoint, 1 start over"), "{err}");
@@ -445,15 +441,11 @@ fn an_interrupted_local_compare_goes_on_with_resume() {
     assert!(!events.contains("\"resumed\""), "the restarted cell ran from the start");
 
     // A change a checkpoint cannot take is refused before anything runs, naming the key.
-    let bad = with(&["--set", &end2, "--set", "supervisor.patience=7", "--resume"]);
-    let bad: Vec<&str> = bad.iter().map(String::as_str).collect();
-    let o = rsa(&bad);
+    let o = rsa(&with(&base, &["--set", &end2, "--set", "supervisor.patience=7", "--resume"]));
     let err = text(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("supervisor.patience") && err.contains("cannot change on --resume"), "{err}");
     // --resume and --force exclude each other.
-    let both = with(&["--resume", "--force"]);
-    let both: Vec<&str> = both.iter().map(String::as_str).collect();
-    assert_eq!(rsa(&both).status.code(), Some(2));
+    assert_eq!(rsa(&with(&base, &["--resume", "--force"])).status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }

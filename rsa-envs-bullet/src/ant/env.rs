@@ -96,7 +96,7 @@ impl AntEnv {
     /// The z component of the torso's up vector (1 upright, -1 on its back).
     pub fn up_z(&self) -> f32 {
         let [x, y, _, _] = self.state.base_rot().map(real_to_f32);
-        1.0 - 2.0 * (x * x + y * y)
+        up_z_of(x, y)
     }
 
     /// True while the ant is flipped (up vector's z below `flip_up_z`).
@@ -245,6 +245,11 @@ fn blow_up(shared: &Shared, st: &MultiBodyState) -> Option<String> {
     None
 }
 
+/// The z component of the up vector of a body with unit quaternion `(x, y, z, w)`.
+fn up_z_of(x: f32, y: f32) -> f32 {
+    1.0 - 2.0 * (x * x + y * y)
+}
+
 impl Env for AntEnv {
     fn spec(&self) -> &EnvSpec {
         &self.shared.spec
@@ -304,9 +309,9 @@ impl Env for AntEnv {
     fn is_irreversible_state(&self, state: &[f32]) -> Option<bool> {
         (state.len() == ANT_STATE_DIM).then(|| {
             let in_pit = state[2] < 0.0 && self.shared.layout.over_pit(state[0], state[1]);
-            let (qx, qy) = (state[3], state[4]);
-            let up_z = 1.0 - 2.0 * (qx * qx + qy * qy);
-            in_pit || (self.shared.cfg.flip_is_irreversible && up_z < self.shared.cfg.flip_up_z)
+            in_pit
+                || (self.shared.cfg.flip_is_irreversible
+                    && up_z_of(state[3], state[4]) < self.shared.cfg.flip_up_z)
         })
     }
 

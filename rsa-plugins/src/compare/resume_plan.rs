@@ -2,8 +2,6 @@
 //! goes on where each cell stands: finished cells are kept, cells with a checkpoint continue from
 //! it, cells without one start over.
 
-use rsa_core::trainer::RunDir;
-
 use super::ComparePlan;
 use super::slurm::RunProgress;
 use crate::{Experiment, PluginError, Registry};
@@ -33,7 +31,8 @@ pub fn resume_plan(
     let mut report = ResumeReport::default();
     let mut left = Vec::with_capacity(plan.runs.len());
     for mut run in std::mem::take(&mut plan.runs) {
-        let progress = RunProgress::read(&run.dir, run.config.train.steps);
+        // Done means done by the plan's `train.steps`, which may exceed the cell's own.
+        let progress = RunProgress { steps: run.config.train.steps, ..RunProgress::read(&run.dir, 0) };
         if !progress.holds_a_run {
             report.fresh += 1;
             left.push(run);
@@ -42,7 +41,7 @@ pub fn resume_plan(
         let saved = Experiment::saved_config(registry, &run.dir)
             .map_err(|e| PluginError::sweep(&run.dir, format!("cannot resume this cell: {e}")))?;
         run.config.resume_changes(&saved).map_err(|e| PluginError::sweep(&run.dir, e))?;
-        if progress.last_step.is_some_and(|s| s >= run.config.train.steps) {
+        if progress.done() {
             report.done += 1;
         } else if progress.checkpoint.is_some() {
             run.resume = true;
@@ -54,7 +53,6 @@ pub fn resume_plan(
             left.push(run);
         }
     }
-    debug_assert!(left.iter().all(|r| r.resume || !RunDir::holds_a_run(&r.dir)));
     plan.runs = left;
     plan.jobs = plan.jobs.min(plan.runs.len()).max(1);
     Ok((plan, report))

@@ -42,7 +42,6 @@ impl EndedRollout {
     /// Pushes the rollout's pairs into `b_f`: `(s_t, g_k, e)` for its labelled prefix, and
     /// `hindsight` pairs per state `(s_t, m(s_{t'}), 1)` with `t' >= t` drawn uniformly (and
     /// `t' <= t + window` unless `window` is 0).
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn label(
         &self,
         b_f: &mut LabelledPairs,
