@@ -122,16 +122,32 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
         assert!(a.within_reach.unwrap_or(0) <= a.aborts);
         assert_eq!(a.reach_source, Some("speed_bound"));
         assert!((a.reach.expect("reach") - 3.0 * 0.05 * std::f32::consts::SQRT_2).abs() < 1e-5);
-        // Fig. 5/6: three informative sets over the 0.1 m grid.
+        // Fig. 5/6: three informative sets over the 0.1 m grid, then the same over the pools the
+        // agent chooses from (B_r's states, the candidate goals G).
         let inf = c.informative.as_ref().expect("maze task");
         assert_eq!(
-            inf.iter().map(|s| s.map.as_str()).collect::<Vec<_>>(),
-            ["fig5_goal1", "fig5_goal2", "fig6_start"]
+            inf.iter().map(|s| (s.map.as_str(), s.pool.as_str())).collect::<Vec<_>>(),
+            [
+                ("fig5_goal1", "grid"),
+                ("fig5_goal2", "grid"),
+                ("fig6_start", "grid"),
+                ("fig5_goal1", "reset_buffer"),
+                ("fig5_goal2", "reset_buffer"),
+                ("fig6_start", "candidates")
+            ]
         );
         for s in inf {
-            assert_eq!(s.of, 1100);
+            match s.pool.as_str() {
+                "grid" => assert_eq!(s.of, 1100),
+                "reset_buffer" => assert!(s.of > 0 && s.of <= r.settings.buffer_rows, "{s:?}"),
+                _ => {
+                    assert!(s.of > 0 && s.of <= 1024, "a non-empty reservoir of at most its capacity: {s:?}")
+                }
+            }
+            assert!(s.cells <= s.of);
             assert_eq!(s.mean_distance.is_some(), s.cells > 0);
             assert!(s.mean_distance.unwrap_or(0.0) < 6.0, "inside the 5 x 3 m maze");
+            assert!(s.pool_mean_distance.is_some_and(|d| d > 0.0 && d < 6.0), "{s:?}");
         }
     }
     let total: usize = r.checkpoints.iter().map(|c| c.aborts.aborts).sum();

@@ -90,6 +90,13 @@ pub trait AgentProbe {
         None
     }
 
+    /// The curriculum's candidate goals, the set `G_{1:k-1}` of Eq. 1 that goals are drawn from
+    /// (`n x G`, row-major), for pictures of the informative sets the agent actually chooses
+    /// among (Fig. 5/6); `None` (the default) when the agent keeps no such set or it is empty.
+    fn goal_candidates(&self) -> Option<&[f32]> {
+        None
+    }
+
     /// Up to `n` recorded transitions of one of the agent's replay buffers (see
     /// [`BufferRows::from_buffer`]), for checking `psi` on the states and actions the agent met;
     /// `None` (the default) when the agent has no such buffer or it is empty.

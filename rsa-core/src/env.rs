@@ -70,6 +70,14 @@ pub trait Env: Send {
     /// Ground truth: the system is in an irreversible state (pit, dropped object).
     fn is_irreversible(&self) -> bool;
 
+    /// Ground truth, for tasks with more than one kind of irreversible state: which kind the
+    /// system is in now (the ant's `"trap"` or `"flip"`), so that manual resets are counted by
+    /// kind (`irreversible:KIND`). `None` (the default) when it is not irreversible or the task
+    /// has a single kind. For the supervisor and metrics only.
+    fn irreversible_kind(&self) -> Option<&'static str> {
+        None
+    }
+
     /// Ground truth for an arbitrary full state: what [`Env::is_irreversible`] would say with the
     /// system in `state`, where the task can tell from the state alone. `None` (the default) when
     /// it cannot; diagnostics then put the system there and step it (`rsa diagnose`). Like

@@ -1,7 +1,8 @@
 //! The ant tasks: physics behaviour of the Bullet multibody ant (ENV_SPECS, issue #8).
 
 use rand::RngExt;
-use rsa_core::{Env, EnvEvent, EnvFactory, stream};
+use rsa_core::trainer::{Supervisor, SupervisorConfig, is_irreversible_cause};
+use rsa_core::{Env, EnvEvent, EnvFactory, ResetCause, stream};
 use rsa_envs_bullet::{ANT_STATE_DIM, AntConfig, AntEnv, AntFactory};
 
 fn open(cell: f32) -> AntFactory {
@@ -191,6 +192,7 @@ fn displacement_inside_and_outside(cfg: AntConfig) -> (f32, f32) {
             env.step(&[0.0; 8]).expect("fall");
         }
         assert!(env.is_irreversible(), "fell into pit ({r}, {c})");
+        assert_eq!(env.irreversible_kind(), Some("trap"), "pit ({r}, {c})");
         mean_random_displacement(&mut env, &mut rng, 40);
         inside += mean_random_displacement(&mut env, &mut rng, 500) / pits.len() as f32;
         assert!(env.is_irreversible(), "still in pit ({r}, {c})");
@@ -276,6 +278,7 @@ fn flips_are_reported_as_events_and_are_not_irreversible() {
     assert_eq!(flips as u64, env.flips());
     assert!(flips >= 1, "events {events:?}");
     assert!(!env.is_irreversible(), "a flip is not irreversible");
+    assert_eq!(env.irreversible_kind(), None);
     assert_eq!(env.is_irreversible_state(&env.observe().state), Some(false));
     let mut more = Vec::new();
     env.drain_events(&mut more);
@@ -301,6 +304,14 @@ fn with_flip_is_irreversible_a_flipped_ant_is_irreversible_and_an_upright_one_is
     assert!(env.is_flipped(), "up_z = {}", env.up_z());
     assert!(env.is_irreversible(), "flipped counts as irreversible with the option");
     assert_eq!(env.is_irreversible_state(&env.observe().state), Some(true), "and the state says so");
+    assert_eq!(env.irreversible_kind(), Some("flip"), "counted as a flip, not a trap fall");
+    let mut sup = Supervisor::new(SupervisorConfig::default(), stream(3, "ant/sup"));
+    let key = sup.manual_reset(&mut env, &ResetCause::Irreversible).expect("reset");
+    assert_eq!(
+        (key.as_str(), sup.by_cause()),
+        ("irreversible:flip", &[("irreversible:flip".to_string(), 1)][..])
+    );
+    assert!(is_irreversible_cause(&key) && !env.is_flipped() && env.irreversible_kind().is_none());
     // The state rule and the env agree on a tilt either side of the threshold (90 degrees).
     for (deg, flipped) in [(60.0f32, false), (120.0, true)] {
         let half = deg.to_radians() / 2.0;

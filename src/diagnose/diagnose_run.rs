@@ -11,9 +11,9 @@ use rsa_plugins::{Experiment, Registry};
 
 use super::{
     CheckpointDiagnosis, CheckpointPairs, DiagnoseReport, DiagnoseSettings, LabelledRows, PsiReport,
-    PsiSource, SETTLE_STEPS, TruthPairs, buffer_rows, draw_reliability, grid_rows, informative_sets,
-    pair_outcomes_csv, psi_of, read_aborts, resolve_lambda3, rollout_outcomes, score_aborts, score_psi,
-    score_reachability, step_reach,
+    PsiSource, SETTLE_STEPS, TruthPairs, buffer_rows, chosen_informative_sets, draw_reliability, grid_rows,
+    informative_sets, pair_outcomes_csv, psi_of, read_aborts, resolve_lambda3, rollout_outcomes,
+    score_aborts, score_psi, score_reachability, step_reach,
 };
 use crate::render::RenderError;
 use crate::render_task::task_layout;
@@ -236,7 +236,20 @@ pub fn diagnose_run(
         let informative = match &panels {
             Some(p) => {
                 let maps = probe_maps(probe, &p.fine, &thresholds, &p.points, &rest, env_step)?;
-                Some(informative_sets(&maps, &p.fine))
+                let mut sets = informative_sets(&maps, &p.fine);
+                let reset_states =
+                    drawn.iter().find(|(b, _)| *b == ProbeBuffer::Reset).map(|(_, r)| &r.states[..]);
+                let candidates = probe.goal_candidates().map(<[f32]>::to_vec);
+                sets.extend(chosen_informative_sets(
+                    probe,
+                    &p.fine,
+                    &p.points,
+                    &rest,
+                    maps.band,
+                    reset_states,
+                    candidates.as_deref(),
+                ));
+                Some(sets)
             }
             None => None,
         };

@@ -15,7 +15,7 @@ mod roc;
 pub use aborts::{AbortRecord, AbortReport, read_aborts, score_aborts, step_reach};
 pub use calibration::{RELIABILITY_BINS, ReliabilityBin, brier_score, reliability};
 pub use diagnose_run::{DiagnoseOptions, DiagnoseOutput, diagnose_run};
-pub use informative_sets::{InformativeSet, informative_sets};
+pub use informative_sets::{InformativeSet, chosen_informative_sets, informative_sets};
 pub use pair_outcomes::{CheckpointPairs, pair_outcomes_csv};
 pub use psi_truth::{
     LabelledRows, PsiSource, PsiSourceScore, SETTLE_STEPS, buffer_rows, grid_rows, psi_of, resolve_lambda3,

@@ -94,16 +94,17 @@ impl CheckpointDiagnosis {
             .join("/")
     }
 
-    fn distances(&self) -> String {
-        self.informative.as_ref().map_or_else(
-            || "-".into(),
-            |sets| {
-                sets.iter()
-                    .map(|s| s.mean_distance.map_or_else(|| "-".into(), |d| format!("{d:.2}")))
-                    .collect::<Vec<_>>()
-                    .join("/")
-            },
-        )
+    /// Mean distances of the informative sets from their anchors, `g1/g2/s0`, over the grid
+    /// (`chosen = false`) or over what the agent chooses from (`B_r` for g1/g2, `G` for s0).
+    fn distances(&self, chosen: bool) -> String {
+        let Some(sets) = &self.informative else { return "-".into() };
+        let d = |name: &str| {
+            sets.iter()
+                .find(|s| s.map == name && (s.pool == "grid") != chosen)
+                .and_then(|s| s.mean_distance)
+                .map_or_else(|| "-".into(), |d| format!("{d:.2}"))
+        };
+        ["fig5_goal1", "fig5_goal2", "fig6_start"].map(d).join("/")
     }
 }
 
@@ -119,11 +120,11 @@ impl DiagnoseReport {
             "I: {} task + {} panel pairs, greedy rollouts of {} steps.  psi: grid/reset buffer/forward buffer.",
             s.task_pairs, s.panel_pairs, s.horizon
         );
-        let row = |t: &mut String, c: [&str; 10]| {
+        let row = |t: &mut String, c: [&str; 11]| {
             let _ = writeln!(
                 t,
-                "{:>8} {:>5} {:>5} {:>5} | {:>15} {:>14} {:>14} {:>8} | {:>12} | {:>17}",
-                c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9]
+                "{:>8} {:>5} {:>5} {:>5} | {:>15} {:>14} {:>14} {:>8} | {:>12} | {:>17} {:>17}",
+                c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10]
             );
         };
         row(
@@ -139,6 +140,7 @@ impl DiagnoseReport {
                 "lambda3",
                 "aborts near/n",
                 "inf.dist g1/g2/s0",
+                "B_r g1/g2, G s0",
             ],
         );
         for c in &self.checkpoints {
@@ -157,7 +159,8 @@ impl DiagnoseReport {
                     &c.psi_column(|p| p.rule.and_then(|r| r.false_positive_rate)),
                     &c.psi.lambda3.map_or_else(|| "-".into(), |l| format!("{l:.4}")),
                     &format!("{near}/{}", a.aborts),
-                    &c.distances(),
+                    &c.distances(false),
+                    &c.distances(true),
                 ],
             );
         }
@@ -198,6 +201,14 @@ impl DiagnoseReport {
                 let _ = writeln!(
                     t,
                     "  aborts near/n: since the previous row, m(s) within {r:.3} ({src}) of a pit opening / all"
+                );
+            }
+            if c.informative.is_some() {
+                let _ = writeln!(
+                    t,
+                    "  inf.dist: mean distance (m) of the informative set from its goal (g1, g2; Fig. 5) or from s0 \
+                     (Fig. 6), over the grid's free cells, then over the reset buffer's states (g1, g2) and the \
+                     curriculum's candidate goals G (s0), the pools the agent chooses from"
                 );
             }
         }

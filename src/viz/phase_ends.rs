@@ -9,6 +9,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 use rsa_core::scene::TopDownLayout;
+use rsa_core::trainer::is_irreversible_cause;
 use serde_json::Value;
 
 use super::{PANEL_PIXELS_PER_METRE, VizError};
@@ -78,7 +79,7 @@ pub fn read_phase_ends(run_dir: &Path, steps: u64, windows: usize) -> Result<Vec
                 let reason = v.get("reason").and_then(Value::as_str).unwrap_or("?").to_string();
                 w.phase_ends.entry(reason).or_default().push(point);
             }
-            "manual_reset" if v.get("cause").and_then(Value::as_str) == Some("irreversible") => {
+            "manual_reset" if v.get("cause").and_then(Value::as_str).is_some_and(is_irreversible_cause) => {
                 w.trap_falls.push(point)
             }
             "manual_reset" => w.own_rule.push(point),

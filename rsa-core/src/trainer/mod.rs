@@ -26,5 +26,5 @@ pub use run_dir::{
     ConfigChange, EventKind, LoopEvent, MetricsRow, RunDir, STATS_HEADER, TrainerEvent, Truncated,
 };
 pub use stat_window::StatWindow;
-pub use supervisor::{Supervisor, SupervisorConfig};
+pub use supervisor::{Supervisor, SupervisorConfig, cause_key, is_irreversible_cause};
 pub use training_loop::{Resumed, Trainer, TrainerConfig};

@@ -71,31 +71,62 @@ impl Supervisor {
         if env.is_irreversible() { ResetCause::Irreversible } else { ResetCause::AlgorithmRule(rule) }
     }
 
-    /// Performs a manual reset; counts it unless it is the initial placement.
-    pub fn manual_reset(&mut self, env: &mut dyn Env, cause: &ResetCause) -> Result<(), EnvError> {
+    /// Performs a manual reset; counts it unless it is the initial placement. Returns the key it
+    /// was counted under ([`cause_key`], with the env's [`Env::irreversible_kind`] before the
+    /// reset for an irreversible one).
+    pub fn manual_reset(&mut self, env: &mut dyn Env, cause: &ResetCause) -> Result<String, EnvError> {
+        let key = cause_key(cause, env.irreversible_kind());
         env.manual_reset(&mut self.rng)?;
         self.irreversible_for = 0;
         if *cause == ResetCause::EpisodeEnd {
             self.episode_resets += 1;
         } else if *cause != ResetCause::Initial {
             self.manual_resets += 1;
-            let key = cause_key(cause);
             match self.by_cause.iter_mut().find(|(k, _)| *k == key) {
                 Some(e) => e.1 += 1,
-                None => self.by_cause.push((key, 1)),
+                None => self.by_cause.push((key.clone(), 1)),
             }
         }
-        Ok(())
+        Ok(key)
     }
 }
 
-/// Short name of a cause for counters and logs.
-pub fn cause_key(cause: &ResetCause) -> String {
+/// Short name of a cause for counters and logs: `irreversible`, or `irreversible:KIND` when the
+/// task names the kind (`kind`, from [`Env::irreversible_kind`]; ignored for other causes).
+pub fn cause_key(cause: &ResetCause, kind: Option<&str>) -> String {
     match cause {
-        ResetCause::Irreversible => "irreversible".into(),
+        ResetCause::Irreversible => {
+            kind.map_or_else(|| "irreversible".into(), |k| format!("irreversible:{k}"))
+        }
         ResetCause::PhysicsBlowUp => "physics_blow_up".into(),
         ResetCause::AlgorithmRule(r) => format!("rule:{r}"),
         ResetCause::Initial => "initial".into(),
         ResetCause::EpisodeEnd => "episode_end".into(),
+    }
+}
+
+/// True for the key of a reset from an irreversible state, whatever its kind ([`cause_key`]).
+pub fn is_irreversible_cause(key: &str) -> bool {
+    key == "irreversible" || key.starts_with("irreversible:")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_irreversible_cause_is_keyed_by_its_kind_and_still_reads_as_irreversible() {
+        assert_eq!(cause_key(&ResetCause::Irreversible, None), "irreversible");
+        assert_eq!(cause_key(&ResetCause::Irreversible, Some("flip")), "irreversible:flip");
+        let rule = ResetCause::AlgorithmRule("lnt_reset_failed".into());
+        assert_eq!(
+            cause_key(&rule, Some("flip")),
+            "rule:lnt_reset_failed",
+            "the kind is the trap's, not the rule's"
+        );
+        assert!(is_irreversible_cause("irreversible") && is_irreversible_cause("irreversible:trap"));
+        assert!(
+            !is_irreversible_cause("rule:lnt_reset_failed") && !is_irreversible_cause("irreversible_ish")
+        );
     }
 }

@@ -10,7 +10,6 @@ use serde::{Deserialize, Serialize};
 
 use super::checkpoint_file::{self as file, WriteFault};
 use super::run_dir::{ConfigChange, EventKind, LoopEvent, Truncated};
-use super::supervisor::cause_key;
 use super::{
     Evaluator, MetricsRow, Progress, ProgressInfo, RunDir, StatWindow, Summary, Supervisor, TrainerEvent,
 };
@@ -203,14 +202,10 @@ impl Trainer {
 
     fn manual_reset(&mut self, cause: ResetCause) -> Result<(), Error> {
         let before = self.env.observe().state;
-        self.supervisor.manual_reset(self.env.as_mut(), &cause)?;
+        let key = self.supervisor.manual_reset(self.env.as_mut(), &cause)?;
         if cause != ResetCause::Initial && cause != ResetCause::EpisodeEnd {
             let total = self.supervisor.manual_resets();
-            self.log(EventKind::Loop(LoopEvent::ManualReset {
-                cause: cause_key(&cause),
-                total,
-                state: before,
-            }))?;
+            self.log(EventKind::Loop(LoopEvent::ManualReset { cause: key, total, state: before }))?;
         }
         let obs = self.env.observe();
         // A reset rebuilds the env's world: from here its state is `obs` plus the actions since.

@@ -303,6 +303,18 @@ impl Env for AntEnv {
             || (self.shared.cfg.flip_is_irreversible && self.flipped)
     }
 
+    /// `"trap"` inside a pit, else `"flip"` on its back with `flip_is_irreversible`.
+    fn irreversible_kind(&self) -> Option<&'static str> {
+        let [x, y, z] = self.torso_pos();
+        if z < 0.0 && self.shared.layout.over_pit(x, y) {
+            Some("trap")
+        } else if self.shared.cfg.flip_is_irreversible && self.flipped {
+            Some("flip")
+        } else {
+            None
+        }
+    }
+
     /// As [`Env::is_irreversible`], from the state's torso position (`state[0..3]`) and
     /// orientation (`state[3..7]`, the quaternion `x, y, z, w`). `None` for a state of the
     /// wrong length.

@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+use rsa_core::trainer::is_irreversible_cause;
+
 /// Cumulative manual resets of one run at an env step, split by cause.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct ResetCauses {
@@ -22,7 +24,7 @@ pub fn manual_resets(run_dir: &Path) -> Vec<(u64, bool)> {
         .filter(|e| e.get("event").and_then(|v| v.as_str()) == Some("manual_reset"))
         .map(|e| {
             let step = e.get("step").and_then(serde_json::Value::as_u64).unwrap_or(0);
-            (step, e.get("cause").and_then(|v| v.as_str()) == Some("irreversible"))
+            (step, e.get("cause").and_then(|v| v.as_str()).is_some_and(is_irreversible_cause))
         })
         .collect()
 }

@@ -1,6 +1,6 @@
 //! [`AgentProbe`] for RSA: `I` is the state information estimator, `psi` the reset policy's
 //! successor features, `lambda3` the threshold the abort test uses right now; the buffers are
-//! `pi_r`'s `B_r` and `pi_f`'s.
+//! `pi_r`'s `B_r` and `pi_f`'s; the goal candidates the reservoir `G`.
 
 use super::Rsa;
 use crate::{AgentProbe, BufferRows, ProbeBuffer, Rng, assert_probe_shapes};
@@ -34,6 +34,12 @@ impl AgentProbe for Rsa {
 
     fn abort_threshold(&self) -> Option<f32> {
         self.lambda3()
+    }
+
+    /// The reservoir of achieved goals (the task goals scored beside it are drawn afresh at each
+    /// selection and are not part of it).
+    fn goal_candidates(&self) -> Option<&[f32]> {
+        (!self.candidates.is_empty()).then(|| self.candidates.goals())
     }
 
     fn sample_buffer(&self, buffer: ProbeBuffer, n: usize, rng: &mut Rng) -> Option<BufferRows> {
