@@ -124,6 +124,17 @@ pub enum Error {
     /// A checkpoint does not match this run.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// Another process holds the run directory's lock (it is training there).
+    #[error(
+        "run directory {path} is in use by another process ({holder}): its lock file {path}/.lock is held; \
+         wait for that run to end, or stop it (Ctrl-C writes a checkpoint), then resume"
+    )]
+    RunDirInUse {
+        /// The run directory.
+        path: String,
+        /// What the lock file says about its holder (`pid N`), or `unknown`.
+        holder: String,
+    },
 }
 
 impl Error {

@@ -2,7 +2,7 @@
 //! `events.jsonl` (phase switches, aborts, manual resets), `stats.csv` (learner statistics per
 //! window of env steps, long form: `env_step,name,value`) and `checkpoints/`.
 
-use std::fs::{File, OpenOptions};
+use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
@@ -135,20 +135,33 @@ pub struct Truncated {
 /// Names whose presence marks a directory as a run directory.
 const RUN_FILES: [&str; 5] = ["config.toml", "metrics.csv", "events.jsonl", "stats.csv", "checkpoints"];
 
-/// Writers of a run directory.
+/// The lock file of a run directory (see [`RunDir::create`]).
+pub const LOCK_FILE: &str = ".lock";
+
+/// Writers of a run directory. While one exists it holds an exclusive lock on `.lock` in the
+/// directory, so that no second process trains there (a second `--resume` of a running run).
 pub struct RunDir {
     path: PathBuf,
     metrics: BufWriter<File>,
     events: BufWriter<File>,
     stats: BufWriter<File>,
+    /// The locked `.lock`; the lock goes with the file (when the value is dropped or the process
+    /// dies, crashes included).
+    _lock: Option<File>,
 }
 
 impl RunDir {
     /// Creates (or, with `resume`, reopens for appending) the run directory at `path` and writes
     /// the resolved config (atomically). A resumed run's logs are cut back with
     /// [`RunDir::truncate_to`] once its checkpoint is known.
+    ///
+    /// First takes the directory's lock ([`LOCK_FILE`], an advisory exclusive file lock that the
+    /// OS releases when the process ends, however it ends): [`Error::RunDirInUse`] when another
+    /// process holds it. Where the file system cannot lock (some network file systems) it goes on
+    /// without and warns.
     pub fn create(path: &Path, resolved_config: &str, resume: bool) -> Result<Self, Error> {
         std::fs::create_dir_all(path.join("checkpoints")).map_err(|e| Error::io(path, e))?;
+        let lock = Self::lock(path)?;
         if !resume {
             Self::write_config(path, resolved_config)?;
         }
@@ -171,7 +184,42 @@ impl RunDir {
         if !resume {
             writeln!(stats, "{STATS_HEADER}").map_err(|e| Error::io(path.join("stats.csv"), e))?;
         }
-        Ok(Self { path: path.to_path_buf(), metrics, events, stats })
+        Ok(Self { path: path.to_path_buf(), metrics, events, stats, _lock: lock })
+    }
+
+    /// Takes the exclusive lock on `path/.lock` and writes this process's id into it.
+    fn lock(path: &Path) -> Result<Option<File>, Error> {
+        let p = path.join(LOCK_FILE);
+        let mut f = OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(&p)
+            .map_err(|e| Error::io(&p, e))?;
+        match f.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                let text = std::fs::read_to_string(&p).unwrap_or_default();
+                let holder = if text.trim().is_empty() { "unknown".into() } else { text.trim().to_string() };
+                return Err(Error::RunDirInUse { path: path.display().to_string(), holder });
+            }
+            Err(TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
+                tracing::warn!(
+                    "{}: this file system cannot lock files; nothing stops a second process from training here",
+                    p.display()
+                );
+                return Ok(None);
+            }
+            Err(TryLockError::Error(e)) => return Err(Error::io(&p, e)),
+        }
+        let write = |f: &mut File| -> std::io::Result<()> {
+            f.set_len(0)?;
+            f.write_all(format!("pid {}\n", std::process::id()).as_bytes())?;
+            f.flush()
+        };
+        write(&mut f).map_err(|e| Error::io(&p, e))?;
+        Ok(Some(f))
     }
 
     /// Whether `path` holds files of a run (`config.toml`, `metrics.csv`, `events.jsonl` or a
@@ -347,4 +395,36 @@ fn cut_log(path: &Path, step: u64, step_of: impl Fn(&str, usize) -> Option<u64>)
         f.set_len(keep as u64).and_then(|()| f.sync_data()).map_err(|e| Error::io(path, e))?;
     }
     Ok(total - kept_lines)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_directory_is_locked_while_its_writers_live() {
+        let dir = std::env::temp_dir().join(format!("rsa-run-dir-lock-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let first = RunDir::create(&dir, "", false).expect("first");
+        let text = std::fs::read_to_string(dir.join(LOCK_FILE)).expect("lock file");
+        assert_eq!(text, format!("pid {}\n", std::process::id()));
+        match RunDir::create(&dir, "", true) {
+            Err(Error::RunDirInUse { path, holder }) => {
+                assert_eq!(
+                    (path, holder),
+                    (dir.display().to_string(), format!("pid {}", std::process::id()))
+                );
+            }
+            Err(e) => panic!("expected RunDirInUse, got {e}"),
+            Ok(_) => panic!("a second writer got the directory"),
+        }
+        let bare = dir.join("only-a-lock");
+        std::fs::create_dir_all(&bare).expect("bare dir");
+        std::fs::write(bare.join(LOCK_FILE), "pid 1\n").expect("a stale lock file");
+        assert!(!RunDir::holds_a_run(&bare), "a lock file alone is not a run");
+        drop(first);
+        let again = RunDir::create(&dir, "", true).expect("free once the first is dropped");
+        drop(again);
+        std::fs::remove_dir_all(&dir).expect("clean up");
+    }
 }
