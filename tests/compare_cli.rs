@@ -44,11 +44,17 @@ fn compare_writes_runs_and_aggregates() {
         .arg(&cfg)
         .arg("--out")
         .arg(&out)
-        .args(["--jobs", "2"])
+        .args(["--jobs", "2", "--set", "train.eval_every=100"])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{stderr}");
+    // The sweep's compare.toml is the resolved file: it names the --set and parses back.
+    let saved = std::fs::read_to_string(out.join("compare.toml")).unwrap();
+    assert!(saved.contains("--set 'train.eval_every=100'"), "{saved}");
+    let t: toml::Table = saved.parse().expect("TOML");
+    assert_eq!(t["compare"]["algorithms"].as_array().map(Vec::len), Some(2), "{saved}");
+    assert_eq!(t["compare"]["jobs"].as_integer(), Some(2), "--jobs is resolved into it: {saved}");
     for a in ["lnt-mg", "r3l-mg"] {
         for s in [3, 4] {
             let m =

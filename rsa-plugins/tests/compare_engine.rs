@@ -209,3 +209,23 @@ fn every_algorithm_trains_briefly_with_sac_on_the_toy_room() {
     assert!(s.rows.iter().all(|r| r.success_mean.is_finite() && r.distance_mean.is_finite()), "no NaN");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn every_shipped_compare_file_resolves_to_toml_that_reads_back_the_same() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/compare");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("configs/compare") {
+        let p = entry.expect("entry").path();
+        if p.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p).expect("read");
+        let sets = ["compare.seeds=[0,1,2]".to_string(), "train.steps=1234".to_string()];
+        let cfg = CompareConfig::parse(&text, &sets).expect("parse");
+        let back = CompareConfig::parse(&cfg.to_toml().expect("to_toml"), &[]).expect("reparse");
+        assert_eq!(back, cfg, "{}", p.display());
+        assert_eq!(back.compare.seeds, [0, 1, 2]);
+        n += 1;
+    }
+    assert!(n >= 6, "only {n} compare files found in {}", dir.display());
+}

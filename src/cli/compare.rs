@@ -209,7 +209,8 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
             ));
         }
         cfg.compare.slurm = args.slurm.apply(cfg.compare.slurm.clone(), args.jobs)?;
-        return compare_slurm::submit(registry, args, &cfg, &plan, &text, &out, &task);
+        let resolved = resolved_compare_file(&cfg, path, &args.set)?;
+        return compare_slurm::submit(registry, args, &cfg, &plan, &resolved, &out, &task);
     }
     let plan = if args.resume {
         if out.join(MANIFEST_FILE).is_file() {
@@ -231,7 +232,7 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
     };
     std::fs::create_dir_all(&out).map_err(|e| CliError::io(&out, e))?;
     let p = out.join("compare.toml");
-    std::fs::write(&p, &text).map_err(|e| CliError::io(&p, e))?;
+    std::fs::write(&p, resolved_compare_file(&cfg, path, &args.set)?).map_err(|e| CliError::io(&p, e))?;
     eprintln!(
         "rsa compare: {} runs ({} algorithms x {} seeds), {} in parallel, into {}",
         plan.runs.len(),
@@ -281,6 +282,17 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
             failed.join("\n  ")
         )))
     }
+}
+
+/// What a sweep saves as `DIR/compare.toml`: the compare file with the `--set`s applied
+/// (so that `--aggregate` and a reader see the algorithms and seeds that ran), under a header
+/// naming the file and the overrides it came from.
+fn resolved_compare_file(cfg: &CompareConfig, path: &Path, sets: &[String]) -> Result<String, CliError> {
+    let mut head = format!("# Resolved by rsa compare from {}", path.display());
+    for s in sets {
+        head.push_str(&format!("\n#   --set '{s}'"));
+    }
+    Ok(format!("{head}\n{}", cfg.to_toml()?))
 }
 
 /// `--aggregate DIR`: the algorithms' order from the sweep manifest (a Slurm sweep) or the

@@ -126,6 +126,16 @@ impl CompareConfig {
         Ok(cfg)
     }
 
+    /// The compare file as resolved (the overrides applied), as TOML text that [`Self::parse`]
+    /// reads back to the same config.
+    pub fn to_toml(&self) -> Result<String, PluginError> {
+        let mut table = self.base.clone();
+        let section = toml::Table::try_from(&self.compare)
+            .map_err(|e| PluginError::Parse(format!("[compare]: {e}")))?;
+        table.insert("compare".into(), toml::Value::Table(section));
+        toml::to_string(&table).map_err(|e| PluginError::Parse(e.to_string()))
+    }
+
     fn validate(&self) -> Result<(), PluginError> {
         let c = &self.compare;
         if c.algorithms.is_empty() {
