@@ -289,6 +289,7 @@ fn flips_are_reported_as_events_and_are_not_irreversible() {
 fn with_flip_is_irreversible_a_flipped_ant_is_irreversible_and_an_upright_one_is_not() {
     let cfg = AntConfig { flip_is_irreversible: true, ..AntConfig::default().with_cell_size(2.0) };
     let f = AntFactory::new("ant-open", cfg).expect("ant-open");
+    assert!(f.spec().has_irreversible_states, "a flip is an irreversible state of ant-open now");
     let mut env = f.make_ant().expect("env");
     let upright = env.nominal_start();
     env.set_state(&upright).expect("upright");

@@ -55,7 +55,8 @@ impl AntFactory {
             state_high,
             success: SuccessCriterion::L2 { eps: cfg.eps },
             min_episode_separation: cfg.min_episode_separation,
-            has_irreversible_states: !layout.trap_cells().is_empty(),
+            // Pits, or a flip once it counts as irreversible.
+            has_irreversible_states: !layout.trap_cells().is_empty() || cfg.flip_is_irreversible,
             // m(s) = the torso's (x, y), the state's first two components.
             achieved_goal_indices: Some(vec![0, 1]),
         };
