@@ -242,6 +242,29 @@ fn reject_non_finite(v: &toml::Value, path: &str) -> Result<(), PluginError> {
 
 /// Writes floats that are exactly `f32` values with their shortest `f32` digits (`0.1`, not
 /// `0.10000000149011612`); parsing them back gives the same `f32`.
+/// `--set a.b.c=null`: removes `c` from the table at `a.b`.
+fn remove_key(table: &mut toml::Table, keys: &[&str], spec: &str) -> Result<(), PluginError> {
+    let missing = || {
+        PluginError::invalid(
+            "--set",
+            format!("\"{spec}\""),
+            format!(
+                "`{}` is not in the config, so there is nothing to remove (an absent key takes its default)",
+                keys.join(".")
+            ),
+        )
+    };
+    let (last, parents) = keys.split_last().ok_or_else(missing)?;
+    let mut cur = table;
+    for k in parents {
+        cur = match cur.get_mut(*k) {
+            Some(toml::Value::Table(t)) => t,
+            _ => return Err(missing()),
+        };
+    }
+    cur.remove(*last).map(|_| ()).ok_or_else(missing)
+}
+
 pub(crate) fn shortest_floats(v: &mut toml::Value) {
     match v {
         toml::Value::Float(f) => {
@@ -260,6 +283,9 @@ pub(crate) fn shortest_floats(v: &mut toml::Value) {
 
 /// Sets `a.b.c=value` in a TOML table. The value is parsed as a TOML literal (`3`, `0.5`, `true`,
 /// `"text"`, `[1, 2]`); anything that is not a literal is taken as a bare string (`kind=rnd`).
+/// The bare value `null` removes the key instead (TOML has no null), so that it takes its type's
+/// default: `estimator.features.difference=null` drops the default config's difference block.
+/// Removing a key that is not there is an error (it already takes its default).
 pub fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), PluginError> {
     let (path, raw) = spec.split_once('=').ok_or_else(|| {
         PluginError::invalid("--set", format!("\"{spec}\""), "key.path=value, e.g. train.steps=1000")
@@ -273,6 +299,9 @@ pub fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), PluginE
         ));
     }
     let raw = raw.trim();
+    if raw == "null" {
+        return remove_key(table, &keys, spec);
+    }
     let value = match format!("v = {raw}").parse::<toml::Table>() {
         Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.into())),
         Err(_) => toml::Value::String(raw.into()),

@@ -111,3 +111,25 @@ fn resume_overrides_change_only_the_schedule() {
         assert!(e.to_string().contains(key), "{set}: {e}");
     }
 }
+
+#[test]
+fn null_removes_a_key_so_that_it_takes_its_default_and_a_missing_key_is_an_error() {
+    let reg = Registry::with_builtins();
+    let load = |sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        ExperimentConfig::load(rsa_plugins::DEFAULT_CONFIG, &sets, &reg)
+    };
+    let diff_of = |cfg: &ExperimentConfig| {
+        let e = cfg.estimator.as_ref().expect("an [estimator]");
+        e.params.get("features").and_then(|f| f.get("difference")).cloned()
+    };
+    let with = load(&[]).expect("default");
+    assert!(diff_of(&with).is_some(), "the default config has a difference block");
+    let without = load(&["estimator.features.difference=null"]).expect("removed");
+    assert_eq!(diff_of(&without), None, "the block is gone: the pair features' own default (none)");
+    assert_ne!(with.to_toml().expect("toml"), without.to_toml().expect("toml"));
+    for missing in ["estimator.features.nothing_here=null", "no_such_section.key=null"] {
+        let e = load(&[missing]).expect_err(missing);
+        assert!(e.to_string().contains("nothing to remove"), "{missing}: {e}");
+    }
+}

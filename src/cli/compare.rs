@@ -33,7 +33,7 @@ pub struct CompareArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Override a value of the base experiment or of `[compare]`: `--set train.steps=1000`,
-    /// `--set compare.seeds=[0,1]` (repeatable).
+    /// `--set compare.seeds=[0,1]` (repeatable; `KEY=null` removes a key).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub set: Vec<String>,
     /// Parallel runs (default: `compare.jobs`, else the number of cores); with `--backend slurm`

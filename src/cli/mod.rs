@@ -95,7 +95,8 @@ pub struct ConfigArgs {
     /// Experiment config (TOML); `-` or `/dev/stdin` reads standard input. Default: embedded.
     #[arg(long, short)]
     pub config: Option<PathBuf>,
-    /// Override a value: `--set train.steps=1000` (repeatable; bare words are strings).
+    /// Override a value: `--set train.steps=1000` (repeatable; bare words are strings; `KEY=null`
+    /// removes a key, which then takes its default).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub set: Vec<String>,
     /// Run seed (same as `--set seed=N`).
