@@ -394,14 +394,26 @@ fn an_interrupted_local_compare_goes_on_with_resume() {
     ];
     let args = with(&base, &["--set", "train.steps=200000"]);
     let (rsa_run, lnt_run) = (out.join("rsa").join("seed_0"), out.join("lnt").join("seed_0"));
+    let status = || {
+        let o = rsa(&["compare", "--status", out_s]);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        text(&o.stdout)
+    };
     let mut child = spawn(&args);
     wait_for_checkpoint(&rsa_run, &mut child);
     wait_for_checkpoint(&lnt_run, &mut child);
+    let st = status();
+    assert!(st.contains("2 cells, 2 running") && st.contains(&format!("(pid {})", child.id())), "{st}");
     std::thread::sleep(Duration::from_millis(300));
     signal(&child, "-INT");
     let o = child.wait_with_output().expect("wait");
     let err = text(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{err}");
+    let st = status();
+    assert!(
+        st.contains("2 cells, 2 stopped") && st.contains("checkpoint at") && st.contains("--resume"),
+        "{st}"
+    );
     assert!(err.contains("2 of 2 cells unfinished") && err.contains("--resume"), "{err}");
     assert!(!out.join("summary.csv").exists(), "an interrupted sweep is not aggregated");
     for run in [&rsa_run, &lnt_run] {
@@ -427,6 +439,8 @@ fn an_interrupted_local_compare_goes_on_with_resume() {
     }
     let csv = std::fs::read_to_string(out.join("summary.csv")).expect("aggregated");
     assert!(csv.lines().count() > 1, "{csv}");
+    let st = status();
+    assert!(st.contains("2 cells, 2 done") && !st.contains("--resume"), "{st}");
 
     // Again: nothing left to do. A cell without a checkpoint starts over.
     let o = rsa(&resume);

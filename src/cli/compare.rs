@@ -12,7 +12,7 @@ use rsa::plugins::compare::{
     CompareConfig, ComparePlan, RunOutcome, aggregate_dir, resume_plan, run_plan_until,
 };
 
-use super::{CliError, compare_slurm};
+use super::{CliError, compare_local_status, compare_slurm};
 
 /// Where the runs of `rsa compare` execute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -60,7 +60,8 @@ pub struct CompareArgs {
     /// Print the batch scripts (`--backend slurm`, `--resubmit`) and submit nothing.
     #[arg(long)]
     pub dry_run: bool,
-    /// Print the state of each cell of a Slurm sweep: queued, running, done, failed or missing.
+    /// Print the state of each cell of a sweep: of a Slurm sweep queued, running, done, failed or
+    /// missing; of a local one done, running, stopped or not started.
     #[arg(long, value_name = "SWEEP_DIR", conflicts_with_all = ["config", "out", "set", "jobs", "title", "force", "resubmit", "dry_run"])]
     pub status: Option<PathBuf>,
     /// Submit the cells of a Slurm sweep that are not done (resumed from their checkpoint if
@@ -179,7 +180,11 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
         return aggregate_only(dir, args.title.as_deref());
     }
     if let Some(dir) = &args.status {
-        return compare_slurm::status(dir);
+        return if dir.join(MANIFEST_FILE).is_file() {
+            compare_slurm::status(dir)
+        } else {
+            compare_local_status::status(registry, dir)
+        };
     }
     if let Some(dir) = &args.resubmit {
         return compare_slurm::resubmit(dir, args);

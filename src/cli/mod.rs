@@ -35,6 +35,7 @@ macro_rules! out {
 
 mod bench;
 mod compare;
+mod compare_local_status;
 mod compare_slurm;
 mod diagnose;
 mod error;

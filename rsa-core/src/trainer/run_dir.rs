@@ -138,6 +138,9 @@ const RUN_FILES: [&str; 5] = ["config.toml", "metrics.csv", "events.jsonl", "sta
 /// The lock file of a run directory (see [`RunDir::create`]).
 pub const LOCK_FILE: &str = ".lock";
 
+/// Attempts (20 ms apart) to take a run directory's lock before it counts as held.
+const LOCK_TRIES: u32 = 10;
+
 /// Writers of a run directory. While one exists it holds an exclusive lock on `.lock` in the
 /// directory, so that no second process trains there (a second `--resume` of a running run).
 pub struct RunDir {
@@ -187,6 +190,22 @@ impl RunDir {
         Ok(Self { path: path.to_path_buf(), metrics, events, stats, _lock: lock })
     }
 
+    /// What holds the lock of the run directory at `path` (the `pid N` its `.lock` names), or
+    /// `None` when no process trains there (no lock file, or nobody holds it). A read-only probe:
+    /// it takes a shared lock for an instant, which [`RunDir::create`] waits out.
+    pub fn lock_holder(path: &Path) -> Option<String> {
+        let p = path.join(LOCK_FILE);
+        let f = File::open(&p).ok()?;
+        match f.try_lock_shared() {
+            Ok(()) => None,
+            Err(TryLockError::WouldBlock) => {
+                let text = std::fs::read_to_string(&p).unwrap_or_default();
+                Some(if text.trim().is_empty() { "unknown".into() } else { text.trim().to_string() })
+            }
+            Err(TryLockError::Error(_)) => None,
+        }
+    }
+
     /// Takes the exclusive lock on `path/.lock` and writes this process's id into it.
     fn lock(path: &Path) -> Result<Option<File>, Error> {
         let p = path.join(LOCK_FILE);
@@ -197,7 +216,18 @@ impl RunDir {
             .write(true)
             .open(&p)
             .map_err(|e| Error::io(&p, e))?;
-        match f.try_lock() {
+        // A status probe (`lock_holder`) holds a shared lock for an instant: wait that out.
+        let mut tries = 0;
+        let got = loop {
+            match f.try_lock() {
+                Err(TryLockError::WouldBlock) if tries < LOCK_TRIES => {
+                    tries += 1;
+                    std::thread::sleep(std::time::Duration::from_millis(20));
+                }
+                other => break other,
+            }
+        };
+        match got {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
                 let text = std::fs::read_to_string(&p).unwrap_or_default();
@@ -422,7 +452,9 @@ mod tests {
         std::fs::create_dir_all(&bare).expect("bare dir");
         std::fs::write(bare.join(LOCK_FILE), "pid 1\n").expect("a stale lock file");
         assert!(!RunDir::holds_a_run(&bare), "a lock file alone is not a run");
+        assert_eq!(RunDir::lock_holder(&dir), Some(format!("pid {}", std::process::id())));
         drop(first);
+        assert_eq!(RunDir::lock_holder(&dir), None, "released with the writers");
         let again = RunDir::create(&dir, "", true).expect("free once the first is dropped");
         drop(again);
         std::fs::remove_dir_all(&dir).expect("clean up");

@@ -4,6 +4,7 @@
 
 mod aggregate;
 mod compare_config;
+mod local_status;
 mod reset_causes;
 mod resume_plan;
 mod runner;
@@ -11,6 +12,7 @@ pub mod slurm;
 
 pub use aggregate::{AlgorithmSummary, CompareSummary, SUMMARY_HEADER, SummaryRow, aggregate_dir};
 pub use compare_config::{CompareConfig, ComparePlan, CompareSection, PlannedRun};
+pub use local_status::{LocalCell, LocalCellState, local_status};
 pub use reset_causes::{ResetCauses, causes_until, manual_resets};
 pub use resume_plan::{ResumeReport, resume_plan};
 pub use runner::{RunOutcome, run_plan, run_plan_until};
