@@ -365,11 +365,14 @@ fn without_a_cluster_errors_and_dry_runs_say_what_they_would_do() {
     let o = rsa(None, &["compare", "--config", p(&cfg), "--partition", "cpu"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--backend slurm"));
-    // --status of a directory that is not a Slurm sweep says so.
+    // --status of a directory that is no sweep at all (neither Slurm's nor a local one) says so.
     let o = rsa(None, &["compare", "--status", p(&dir)]);
+    assert!(!o.status.success());
     assert!(
         String::from_utf8_lossy(&o.stderr)
-            .contains("not a sweep submitted with `rsa compare --backend slurm`")
+            .contains("neither a Slurm sweep's sweep.json nor a local sweep's compare.toml"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

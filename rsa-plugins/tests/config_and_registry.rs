@@ -275,15 +275,18 @@ fn ant_tasks_resolve_from_toml_with_their_own_defaults() {
 }
 
 #[test]
-fn ant_compare_configs_plan_every_algorithm_on_the_ant() {
+fn ant_compare_configs_plan_fig4s_ant_rows() {
     let reg = Registry::with_builtins();
     for kind in ["ant-open", "ant-open-trap"] {
         let path = format!("{}/../configs/compare/{kind}.toml", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(&path).expect("compare config");
         let cfg = rsa_plugins::compare::CompareConfig::parse(&text, &[]).expect("parse");
         let plan = cfg.plan(&reg, std::path::Path::new("/tmp/unused")).expect("plan");
-        assert_eq!(plan.runs.len(), 7 * 2, "{kind}: 7 algorithms x 2 seeds");
-        assert!(plan.runs.iter().all(|r| r.config.task.kind == kind && r.config.train.steps == 30_000));
+        assert_eq!(plan.runs.len(), 5 * 3, "{kind}: RSA and the 4 baselines x 3 seeds");
+        assert!(plan.runs.iter().all(|r| r.config.task.kind == kind && r.config.train.steps == 150_000));
+        // The protocol of Fig. 4's ant rows: a flipped ant is turned over by the supervisor.
+        let factory = reg.build_task(&plan.runs[0].config.task).expect("task");
+        assert!(factory.spec().has_irreversible_states, "{kind}: flips count");
     }
 }
 
