@@ -404,6 +404,12 @@ fn an_interrupted_local_compare_goes_on_with_resume() {
     wait_for_checkpoint(&lnt_run, &mut child);
     let st = status();
     assert!(st.contains("2 cells, 2 running") && st.contains(&format!("(pid {})", child.id())), "{st}");
+    // While it runs, neither a second --resume nor --force touches its cells.
+    for extra in ["--resume", "--force"] {
+        let o = rsa(&with(&args, &[extra]));
+        let err = text(&o.stderr);
+        assert!(!o.status.success() && err.contains("in use by another process"), "{extra}: {err}");
+    }
     std::thread::sleep(Duration::from_millis(300));
     signal(&child, "-INT");
     let o = child.wait_with_output().expect("wait");

@@ -366,6 +366,9 @@ pub(super) fn clear_earlier(plan: &ComparePlan, out: &Path, force: bool) -> Resu
         );
     }
     for d in &used {
+        RunDir::refuse_if_in_use(d)?;
+    }
+    for d in &used {
         std::fs::remove_dir_all(d).map_err(|e| CliError::io(d, e))?;
     }
     if !used.is_empty() {

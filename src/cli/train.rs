@@ -83,6 +83,7 @@ pub fn train(registry: &Registry, args: &TrainArgs) -> Result<(), CliError> {
                 if !args.force {
                     return Err(CliError::RunExists { path: out.display().to_string() });
                 }
+                RunDir::refuse_if_in_use(&out)?;
                 std::fs::remove_dir_all(&out).map_err(|e| CliError::io(&out, e))?;
                 eprintln!("removed the run in {} (--force)", out.display());
             }

@@ -141,6 +141,12 @@ pub const LOCK_FILE: &str = ".lock";
 /// Attempts (20 ms apart) to take a run directory's lock before it counts as held.
 const LOCK_TRIES: u32 = 10;
 
+/// What the lock file at `p` says of its holder (`pid N`), or `unknown`.
+fn holder_of(p: &Path) -> String {
+    let text = std::fs::read_to_string(p).unwrap_or_default();
+    if text.trim().is_empty() { "unknown".into() } else { text.trim().to_string() }
+}
+
 /// Writers of a run directory. While one exists it holds an exclusive lock on `.lock` in the
 /// directory, so that no second process trains there (a second `--resume` of a running run).
 pub struct RunDir {
@@ -198,11 +204,17 @@ impl RunDir {
         let f = File::open(&p).ok()?;
         match f.try_lock_shared() {
             Ok(()) => None,
-            Err(TryLockError::WouldBlock) => {
-                let text = std::fs::read_to_string(&p).unwrap_or_default();
-                Some(if text.trim().is_empty() { "unknown".into() } else { text.trim().to_string() })
-            }
+            Err(TryLockError::WouldBlock) => Some(holder_of(&p)),
             Err(TryLockError::Error(_)) => None,
+        }
+    }
+
+    /// [`Error::RunDirInUse`] when another process trains in `path` (see [`RunDir::lock_holder`]):
+    /// for whatever would delete or rewrite a run directory (`--force`, a cell started over).
+    pub fn refuse_if_in_use(path: &Path) -> Result<(), Error> {
+        match Self::lock_holder(path) {
+            Some(holder) => Err(Error::RunDirInUse { path: path.display().to_string(), holder }),
+            None => Ok(()),
         }
     }
 
@@ -230,9 +242,7 @@ impl RunDir {
         match got {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
-                let text = std::fs::read_to_string(&p).unwrap_or_default();
-                let holder = if text.trim().is_empty() { "unknown".into() } else { text.trim().to_string() };
-                return Err(Error::RunDirInUse { path: path.display().to_string(), holder });
+                return Err(Error::RunDirInUse { path: path.display().to_string(), holder: holder_of(&p) });
             }
             Err(TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
                 tracing::warn!(
@@ -453,8 +463,10 @@ mod tests {
         std::fs::write(bare.join(LOCK_FILE), "pid 1\n").expect("a stale lock file");
         assert!(!RunDir::holds_a_run(&bare), "a lock file alone is not a run");
         assert_eq!(RunDir::lock_holder(&dir), Some(format!("pid {}", std::process::id())));
+        assert!(matches!(RunDir::refuse_if_in_use(&dir), Err(Error::RunDirInUse { .. })));
         drop(first);
         assert_eq!(RunDir::lock_holder(&dir), None, "released with the writers");
+        RunDir::refuse_if_in_use(&dir).expect("nobody trains there now");
         let again = RunDir::create(&dir, "", true).expect("free once the first is dropped");
         drop(again);
         std::fs::remove_dir_all(&dir).expect("clean up");

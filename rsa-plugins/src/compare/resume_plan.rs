@@ -2,6 +2,8 @@
 //! goes on where each cell stands: finished cells are kept, cells with a checkpoint continue from
 //! it, cells without one start over.
 
+use rsa_core::trainer::RunDir;
+
 use super::ComparePlan;
 use super::slurm::RunProgress;
 use crate::{Experiment, PluginError, Registry};
@@ -19,7 +21,8 @@ pub struct ResumeReport {
     pub fresh: usize,
 }
 
-/// Turns `plan` into the plan of what is left. Every cell that holds a run is checked first
+/// Turns `plan` into the plan of what is left. Every cell that holds a run is checked first: a
+/// cell another process is training (its lock is held) is refused, then the cell is checked
 /// against its own `config.toml`: the plan may differ from it only where a resumed run may
 /// (`ExperimentConfig::resume_changes`: more `train.steps`, the evaluation and checkpoint
 /// schedule, ...); anything else is refused before a single cell runs, naming the key. Cells
@@ -38,6 +41,8 @@ pub fn resume_plan(
             left.push(run);
             continue;
         }
+        // A cell another process trains (a second --resume of a running sweep) stops it all.
+        RunDir::refuse_if_in_use(&run.dir).map_err(|e| PluginError::sweep(&run.dir, e))?;
         let saved = Experiment::saved_config(registry, &run.dir)
             .map_err(|e| PluginError::sweep(&run.dir, format!("cannot resume this cell: {e}")))?;
         run.config.resume_changes(&saved).map_err(|e| PluginError::sweep(&run.dir, e))?;
