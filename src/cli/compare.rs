@@ -289,11 +289,14 @@ pub fn compare(registry: &Registry, args: &CompareArgs) -> Result<(), CliError> 
     }
 }
 
+/// The first words of a resolved `DIR/compare.toml` (see [`resolved_compare_file`]).
+pub(super) const RESOLVED_HEADER: &str = "# Resolved by rsa compare from";
+
 /// What a sweep saves as `DIR/compare.toml`: the compare file with the `--set`s applied
 /// (so that `--aggregate` and a reader see the algorithms and seeds that ran), under a header
 /// naming the file and the overrides it came from.
 fn resolved_compare_file(cfg: &CompareConfig, path: &Path, sets: &[String]) -> Result<String, CliError> {
-    let mut head = format!("# Resolved by rsa compare from {}", path.display());
+    let mut head = format!("{RESOLVED_HEADER} {}", path.display());
     for s in sets {
         head.push_str(&format!("\n#   --set '{s}'"));
     }

@@ -7,6 +7,7 @@ use rsa::plugins::Registry;
 use rsa::plugins::compare::{CompareConfig, LocalCellState, local_status};
 
 use super::CliError;
+use super::compare::RESOLVED_HEADER;
 
 /// Prints the cells of the local sweep in `dir`: done, running, stopped or not started.
 pub fn status(registry: &Registry, dir: &Path) -> Result<(), CliError> {
@@ -33,6 +34,13 @@ pub fn status(registry: &Registry, dir: &Path) -> Result<(), CliError> {
     outln!("{:<w$}  {:>6}  {:<11}  detail", "algorithm", "seed", "state");
     for c in &cells {
         outln!("{:<w$}  {:>6}  {:<11}  {}", c.algorithm, c.seed, c.state.name(), c.detail());
+    }
+    if !text.starts_with(RESOLVED_HEADER) {
+        outln!(
+            "note: {} is the compare file as given (written before sweeps saved their --sets): the cells and \
+             train.steps above may differ from what was run; a --resume with this build rewrites it",
+            saved.display()
+        );
     }
     if cells.iter().any(|c| c.state == LocalCellState::Stopped || c.state == LocalCellState::NotStarted) {
         outln!("go on with the command that made the sweep plus --resume (cells per {})", saved.display());
