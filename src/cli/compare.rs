@@ -368,6 +368,7 @@ pub(super) fn clear_earlier(plan: &ComparePlan, out: &Path, force: bool) -> Resu
             out.display()
         );
     }
+    // Every directory is checked before any is deleted: a refusal leaves the sweep whole.
     for d in &used {
         RunDir::refuse_if_in_use(d)?;
     }

@@ -296,11 +296,10 @@ impl Env for AntEnv {
     }
 
     /// Inside a pit: the torso centre is below the floor plane (z < 0) over a pit opening; the
-    /// pit (at least 1 m deep) is too deep for the legs to climb out.
+    /// pit (at least 1 m deep) is too deep for the legs to climb out. Or, with
+    /// `flip_is_irreversible`, on its back. (See [`Env::irreversible_kind`].)
     fn is_irreversible(&self) -> bool {
-        let [x, y, z] = self.torso_pos();
-        (z < 0.0 && self.shared.layout.over_pit(x, y))
-            || (self.shared.cfg.flip_is_irreversible && self.flipped)
+        self.irreversible_kind().is_some()
     }
 
     /// `"trap"` inside a pit, else `"flip"` on its back with `flip_is_irreversible`.

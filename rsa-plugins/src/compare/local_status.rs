@@ -57,19 +57,17 @@ impl LocalCell {
             format!("; success {:.1} %, {} manual resets", 100.0 * m.success_rate, m.manual_resets)
         });
         let ckpt = p.checkpoint.map_or_else(|| "no checkpoint".to_string(), |c| format!("checkpoint at {c}"));
+        let at = p.last_step.unwrap_or(0);
         match self.state {
             LocalCellState::Done => format!("{} env steps{eval}", p.last_step.unwrap_or(p.steps)),
-            LocalCellState::Running => format!(
-                "env step {} of {} ({}){eval}",
-                p.last_step.map_or_else(|| "0".into(), |s| s.to_string()),
-                p.steps,
-                self.holder.as_deref().unwrap_or("unknown")
-            ),
-            LocalCellState::Stopped => format!(
-                "env step {} of {}, {ckpt}{eval}",
-                p.last_step.map_or_else(|| "0".into(), |s| s.to_string()),
-                p.steps
-            ),
+            LocalCellState::Running => {
+                format!(
+                    "env step {at} of {} ({}){eval}",
+                    p.steps,
+                    self.holder.as_deref().unwrap_or("unknown")
+                )
+            }
+            LocalCellState::Stopped => format!("env step {at} of {}, {ckpt}{eval}", p.steps),
             LocalCellState::NotStarted => format!("0 of {} env steps", p.steps),
         }
     }
@@ -82,7 +80,8 @@ pub fn local_status(plan: &ComparePlan) -> Vec<LocalCell> {
     plan.runs
         .iter()
         .map(|run| {
-            let progress = RunProgress { steps: run.config.train.steps, ..RunProgress::read(&run.dir, 0) };
+            let (progress, last) = RunProgress::read_with_last_row(&run.dir, 0);
+            let progress = progress.planned(run.config.train.steps);
             let holder = RunDir::lock_holder(&run.dir);
             let state = if holder.is_some() {
                 LocalCellState::Running
@@ -93,7 +92,6 @@ pub fn local_status(plan: &ComparePlan) -> Vec<LocalCell> {
             } else {
                 LocalCellState::NotStarted
             };
-            let last = RunDir::read_metrics(&run.dir).ok().and_then(|rows| rows.last().cloned());
             LocalCell { algorithm: run.algorithm.clone(), seed: run.seed, state, progress, holder, last }
         })
         .collect()

@@ -34,8 +34,7 @@ pub fn resume_plan(
     let mut report = ResumeReport::default();
     let mut left = Vec::with_capacity(plan.runs.len());
     for mut run in std::mem::take(&mut plan.runs) {
-        // Done means done by the plan's `train.steps`, which may exceed the cell's own.
-        let progress = RunProgress { steps: run.config.train.steps, ..RunProgress::read(&run.dir, 0) };
+        let progress = RunProgress::read(&run.dir, 0).planned(run.config.train.steps);
         if !progress.holds_a_run {
             report.fresh += 1;
             left.push(run);

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use rsa_core::trainer::RunDir;
+use rsa_core::trainer::{MetricsRow, RunDir};
 
 use super::batch_script::cell_log;
 use super::scheduler::{JobPhase, Scheduler, TaskRecord};
@@ -68,13 +68,18 @@ impl RunProgress {
     /// Reads the run directory `dir` (a missing directory is an empty run); `planned_steps`
     /// is used when it has no `config.toml` yet.
     pub fn read(dir: &Path, planned_steps: u64) -> Self {
+        Self::read_with_last_row(dir, planned_steps).0
+    }
+
+    /// As [`RunProgress::read`], with the last `metrics.csv` row (read once for both).
+    pub fn read_with_last_row(dir: &Path, planned_steps: u64) -> (Self, Option<MetricsRow>) {
         let steps = std::fs::read_to_string(dir.join("config.toml"))
             .ok()
             .and_then(|t| t.parse::<toml::Table>().ok())
             .and_then(|t| t.get("train")?.get("steps")?.as_integer())
             .and_then(|s| u64::try_from(s).ok())
             .unwrap_or(planned_steps);
-        let last_step = RunDir::read_metrics(dir).ok().and_then(|rows| rows.last().map(|r| r.env_step));
+        let last = RunDir::read_metrics(dir).ok().and_then(|mut rows| rows.pop());
         let checkpoint = std::fs::read_dir(dir.join("checkpoints")).ok().and_then(|rd| {
             rd.filter_map(|e| e.ok())
                 .filter_map(|e| {
@@ -83,7 +88,14 @@ impl RunProgress {
                 })
                 .max()
         });
-        Self { holds_a_run: RunDir::holds_a_run(dir), last_step, steps, checkpoint }
+        let last_step = last.as_ref().map(|r| r.env_step);
+        (Self { holds_a_run: RunDir::holds_a_run(dir), last_step, steps, checkpoint }, last)
+    }
+
+    /// The same progress judged against a plan's `train.steps` (which may exceed the run's own,
+    /// when a sweep is extended), as `--resume` and a local `--status` judge it.
+    pub fn planned(self, steps: u64) -> Self {
+        Self { steps, ..self }
     }
 
     /// The run reached its last evaluation.
