@@ -25,7 +25,10 @@ fn splitmix64(mut x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// A standard normal sample (Box-Muller).
+/// A standard normal sample (Box-Muller). rand_distr's ziggurat was measured as a replacement
+/// (4 % more SAC updates per CPU-second at 128x128, docs/benchmarks.md) and not adopted: it changes
+/// every stream, and `rsa-models/tests/neural_recorded.rs` pins SAC to values recorded from the burn
+/// reference with this stream, which can no longer be re-recorded.
 pub fn normal(rng: &mut Rng) -> f32 {
     use rand::RngExt;
     let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
@@ -37,4 +40,30 @@ pub fn normal(rng: &mut Rng) -> f32 {
 pub fn uniform(rng: &mut Rng, low: f32, high: f32) -> f32 {
     use rand::RngExt;
     low + (high - low) * rng.random::<f32>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_samples_have_the_standard_normal_moments_and_tails() {
+        let mut rng = stream(7, "normal");
+        let n = 200_000;
+        let z: Vec<f64> = (0..n).map(|_| f64::from(normal(&mut rng))).collect();
+        let mean = z.iter().sum::<f64>() / n as f64;
+        let var = z.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n as f64;
+        let kurt = z.iter().map(|v| (v - mean).powi(4)).sum::<f64>() / n as f64 / (var * var);
+        // Standard errors at n = 200k: mean 0.0022, variance 0.0032, kurtosis 0.011.
+        assert!(
+            mean.abs() < 0.01 && (var - 1.0).abs() < 0.015 && (kurt - 3.0).abs() < 0.06,
+            "{mean} {var} {kurt}"
+        );
+        // P(|z| > 2) = 4.55 % and P(|z| > 3) = 0.27 % for N(0, 1).
+        let beyond = |t: f64| z.iter().filter(|v| v.abs() > t).count() as f64 / n as f64;
+        assert!((beyond(2.0) - 0.0455).abs() < 0.002 && (beyond(3.0) - 0.0027).abs() < 0.0004);
+        // The stream is the seed's: the same seed and name give the same samples.
+        let mut again = stream(7, "normal");
+        assert!(z[..100].iter().all(|&v| v == f64::from(normal(&mut again))));
+    }
 }

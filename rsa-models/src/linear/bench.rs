@@ -44,6 +44,10 @@ pub struct LinearBenchReport {
     pub irls_fit_difference: Timing,
     /// `LinearSf::update` on a window (feature map, LSTD matrix build and LU solve).
     pub lstd_update: Timing,
+    /// `LinearSf::update` at the hand's shape (configs/compare/hand-reach.toml): 15 fingertip
+    /// coordinates of a 63-dim state through 128 random Fourier features, on a 20k window (the
+    /// feature map of 40k rows dominates it).
+    pub lstd_update_rff: Timing,
     /// The LSTD solve alone (`(A + ridge I) w = b` by LU at `d = 256`, plus its residual check).
     pub lstd_solve: Timing,
     /// `LogisticSie::predict_cross`: candidate goals x reset-buffer states.
@@ -174,6 +178,34 @@ pub fn run(quick: bool) -> LinearBenchReport {
         let _ = sf.update(sb);
     });
 
+    let hand_dim = 63;
+    let rff_cfg = LinearSfConfig {
+        input_indices: Some((48..63).collect()),
+        features: FeatureMapConfig::RandomFourier(super::RandomFourierConfig {
+            n_features: 128,
+            lengthscale: 0.05,
+        }),
+        memory: LstdMemory::Window { len: n_sf },
+        ..LinearSfConfig::default()
+    };
+    let mut rff_sf = rff_cfg.init(hand_dim, 20, 0).expect("bench RFF SF config is valid");
+    let hand_states: Vec<f32> = (0..n_sf * hand_dim).map(|_| rng.random::<f32>() * 0.2).collect();
+    let hand_next: Vec<f32> = hand_states.iter().map(|v| v + 0.001).collect();
+    let hand_acts = vec![0f32; n_sf * 20];
+    let hand_batch = SfBatch {
+        n: n_sf,
+        states: &hand_states,
+        actions: &hand_acts,
+        phi: &phi,
+        next_states: &hand_next,
+        next_actions: &hand_acts,
+        dones: &dones,
+    };
+    let lstd_update_rff =
+        time("lstd_update_rff", format!("n = {n_sf}, d = {}", rff_sf.feature_dim()), reps, || {
+            let _ = rff_sf.update(hand_batch);
+        });
+
     let lstd_solve = time("lstd_solve", format!("d = {sd}"), reps.max(5), || {
         let _ = sf.solve_now();
     });
@@ -210,6 +242,7 @@ pub fn run(quick: bool) -> LinearBenchReport {
         irls_fit_cold,
         irls_fit_difference,
         lstd_update,
+        lstd_update_rff,
         lstd_solve,
         score_candidates,
         rnd_update,

@@ -7,8 +7,9 @@ use rsa_core::FeatureMap;
 #[derive(Debug, Clone, PartialEq)]
 pub struct RandomFourier {
     input_dim: usize,
-    /// `n_features x input_dim`, row-major.
-    w: Vec<f32>,
+    /// `input_dim x n_features`, row-major: the frequencies of one input coordinate are contiguous,
+    /// so `map` accumulates all `n_features` projections at once (vectorised, no reduction).
+    w_t: Vec<f32>,
     b: Vec<f32>,
     scale: f32,
 }
@@ -16,9 +17,16 @@ pub struct RandomFourier {
 impl RandomFourier {
     /// Draws the frequencies from `rng` (the caller owns the stream, so the map is reproducible).
     pub fn new(input_dim: usize, n_features: usize, lengthscale: f32, rng: &mut rsa_core::Rng) -> Self {
-        let w = (0..n_features * input_dim).map(|_| rsa_core::normal(rng) / lengthscale).collect();
+        // Drawn frequency by frequency (w_k for k = 0, 1, ...), stored transposed.
+        let w: Vec<f32> = (0..n_features * input_dim).map(|_| rsa_core::normal(rng) / lengthscale).collect();
+        let mut w_t = vec![0.0; w.len()];
+        for (k, wk) in w.chunks_exact(input_dim).enumerate() {
+            for (j, &v) in wk.iter().enumerate() {
+                w_t[j * n_features + k] = v;
+            }
+        }
         let b = (0..n_features).map(|_| rsa_core::uniform(rng, 0.0, std::f32::consts::TAU)).collect();
-        Self { input_dim, w, b, scale: (2.0 / n_features as f32).sqrt() }
+        Self { input_dim, w_t, b, scale: (2.0 / n_features as f32).sqrt() }
     }
 
     /// The same frequencies with another output scale (e.g. 1.0 for a random target function).
@@ -42,11 +50,11 @@ impl FeatureMap for RandomFourier {
         assert_eq!(inputs.len() % i, 0, "RandomFourier::map: inputs must be n x {i}");
         assert_eq!(out.len(), inputs.len() / i * o, "RandomFourier::map: out must be n x {o}");
         for (x, y) in inputs.chunks_exact(i).zip(out.chunks_exact_mut(o)) {
-            for (k, yk) in y.iter_mut().enumerate() {
-                let wk = &self.w[k * i..(k + 1) * i];
-                let z: f32 = wk.iter().zip(x).map(|(a, b)| a * b).sum::<f32>() + self.b[k];
-                *yk = self.scale * z.cos();
+            y.copy_from_slice(&self.b);
+            for (&xj, wj) in x.iter().zip(self.w_t.chunks_exact(o)) {
+                y.iter_mut().zip(wj).for_each(|(yk, &w)| *yk += w * xj);
             }
+            y.iter_mut().for_each(|yk| *yk = self.scale * yk.cos());
         }
     }
 }
