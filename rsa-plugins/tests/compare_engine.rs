@@ -89,6 +89,32 @@ fn two_algorithms_by_two_seeds_give_the_aggregate_shapes() {
 }
 
 #[test]
+fn seed_order_plans_the_algorithms_of_each_seed_together() {
+    let reg = Registry::with_builtins();
+    let cells = |sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let plan = CompareConfig::parse(TOY, &sets).unwrap().plan(&reg, &tmp("order")).unwrap();
+        plan.runs.iter().map(|r| (r.algorithm.clone(), r.seed)).collect::<Vec<_>>()
+    };
+    let by_algorithm = cells(&[]);
+    assert_eq!(by_algorithm.iter().map(|c| c.1).collect::<Vec<_>>(), [0, 1, 0, 1]);
+    let by_seed = cells(&["compare.order=\"seed\""]);
+    assert_eq!(by_seed.iter().map(|c| c.1).collect::<Vec<_>>(), [0, 0, 1, 1]);
+    assert_eq!(by_seed[0].0, by_algorithm[0].0);
+    assert_ne!(by_seed[0].0, by_seed[1].0, "both algorithms of seed 0 come first");
+    let mut sorted = by_seed.clone();
+    sorted.sort();
+    let mut expected = by_algorithm.clone();
+    expected.sort();
+    assert_eq!(sorted, expected, "the same cells, only reordered");
+    // The resolved file keeps the order; a bad value names the allowed ones.
+    let cfg = CompareConfig::parse(TOY, &["compare.order=\"seed\"".into()]).unwrap();
+    assert_eq!(CompareConfig::parse(&cfg.to_toml().unwrap(), &[]).unwrap(), cfg);
+    let e = CompareConfig::parse(TOY, &["compare.order=\"random\"".into()]).unwrap_err().to_string();
+    assert!(e.contains("order") && e.contains("algorithm") && e.contains("seed"), "{e}");
+}
+
+#[test]
 fn compare_config_errors_name_the_field() {
     let err = |text: &str, sets: &[&str]| {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

@@ -6,6 +6,7 @@
 //! algorithms = ["rsa", "lnt", "r3l-mg"]
 //! seeds = [0, 1, 2, 3, 4]
 //! jobs = 2                      # parallel runs (default: the number of cores)
+//! order = "seed"                # run the algorithms of seed 0 first, then seed 1 (default: "algorithm")
 //! [compare.params.lnt]          # merged into `[algorithm]` of the lnt runs
 //! q_min = -25.0
 //! [task]
@@ -33,6 +34,9 @@ pub struct CompareSection {
     /// Runs in parallel; 0 = the number of cores (default: 0).
     #[serde(default)]
     pub jobs: usize,
+    /// The order the runs start in (default: `algorithm`).
+    #[serde(default)]
+    pub order: RunOrder,
     /// Per-algorithm parameters, merged into that algorithm's `[algorithm]` section.
     #[serde(default)]
     pub params: BTreeMap<String, toml::Table>,
@@ -40,6 +44,29 @@ pub struct CompareSection {
     /// site's defaults). Checked whatever the backend.
     #[serde(default)]
     pub slurm: SlurmConfig,
+}
+
+/// The order of a sweep's runs: which cells finish first when the sweep is cut short.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", try_from = "String")]
+pub enum RunOrder {
+    /// Every seed of the first algorithm, then of the next (the default).
+    #[default]
+    Algorithm,
+    /// Every algorithm of the first seed, then of the next: the cells of one seed finish together,
+    /// so a sweep stopped part-way (a session's end) leaves complete pairs by seed.
+    Seed,
+}
+
+impl TryFrom<String> for RunOrder {
+    type Error = String;
+    fn try_from(name: String) -> Result<Self, String> {
+        match name.as_str() {
+            "algorithm" => Ok(RunOrder::Algorithm),
+            "seed" => Ok(RunOrder::Seed),
+            _ => Err(format!("compare.order = {name:?}: must be \"algorithm\" or \"seed\"")),
+        }
+    }
 }
 
 fn five_seeds() -> Vec<u64> {
@@ -74,7 +101,7 @@ pub struct PlannedRun {
 /// Every run, resolved and validated before anything starts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ComparePlan {
-    /// Runs in algorithm-major order.
+    /// Runs in `compare.order` (algorithm-major by default).
     pub runs: Vec<PlannedRun>,
     /// Parallel runs (resolved: never 0).
     pub jobs: usize,
@@ -192,13 +219,20 @@ impl CompareConfig {
             let seed = self.compare.seeds.first().copied().unwrap_or_default();
             self.experiment(name, seed, registry)?;
         }
-        let mut runs = vec![];
-        for a in &self.compare.algorithms {
-            for &seed in &self.compare.seeds {
-                let config = self.experiment(a, seed, registry)?;
-                let dir = out.join(a).join(format!("seed_{seed}"));
-                runs.push(PlannedRun { algorithm: a.clone(), seed, config, dir, resume: false });
+        let c = &self.compare;
+        let cells: Vec<(&String, u64)> = match c.order {
+            RunOrder::Algorithm => {
+                c.algorithms.iter().flat_map(|a| c.seeds.iter().map(move |&s| (a, s))).collect()
             }
+            RunOrder::Seed => {
+                c.seeds.iter().flat_map(|&s| c.algorithms.iter().map(move |a| (a, s))).collect()
+            }
+        };
+        let mut runs = Vec::with_capacity(cells.len());
+        for (a, seed) in cells {
+            let config = self.experiment(a, seed, registry)?;
+            let dir = out.join(a).join(format!("seed_{seed}"));
+            runs.push(PlannedRun { algorithm: a.clone(), seed, config, dir, resume: false });
         }
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let jobs = if self.compare.jobs == 0 { cores } else { self.compare.jobs };

@@ -11,7 +11,7 @@ mod runner;
 pub mod slurm;
 
 pub use aggregate::{AlgorithmSummary, CompareSummary, SUMMARY_HEADER, SummaryRow, aggregate_dir};
-pub use compare_config::{CompareConfig, ComparePlan, CompareSection, PlannedRun};
+pub use compare_config::{CompareConfig, ComparePlan, CompareSection, PlannedRun, RunOrder};
 pub use local_status::{LocalCell, LocalCellState, local_status};
 pub use reset_causes::{ResetCauses, causes_until, manual_resets};
 pub use resume_plan::{ResumeReport, resume_plan};
