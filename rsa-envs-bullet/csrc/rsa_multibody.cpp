@@ -771,6 +771,9 @@ int32_t rsa_world_add_box(rsa_world *world, const rsa_box_desc *desc, int32_t *o
         if (!(desc->half[0] > 0) || !(desc->half[1] > 0) || !(desc->half[2] > 0) || !(desc->mass > 0))
             return RSA_ERR_BAD_ARG;
         if (quat(desc->rot).length2() < btScalar(1e-12)) return RSA_ERR_BAD_ARG;
+        const btScalar k = desc->contact_stiffness, d = desc->contact_damping;
+        const bool soft = k > 0 && d > 0;
+        if (!std::isfinite(k) || !std::isfinite(d) || (!soft && (k != 0 || d != 0))) return RSA_ERR_BAD_ARG;
         auto shape = std::make_unique<btBoxShape>(vec3(desc->half));
         btVector3 inertia(0, 0, 0);
         shape->calculateLocalInertia(desc->mass, inertia);
@@ -780,6 +783,7 @@ int32_t rsa_world_add_box(rsa_world *world, const rsa_box_desc *desc, int32_t *o
         info.m_restitution = desc->restitution;
         auto body = std::make_unique<btRigidBody>(info);
         body->setActivationState(DISABLE_DEACTIVATION);
+        if (soft) body->setContactStiffnessAndDamping(k, d);
         *out_id = world->add(std::move(shape), std::move(body));
         return RSA_OK;
     });

@@ -180,6 +180,11 @@ typedef struct rsa_box_desc {
     rsa_real friction;
     /** Restitution. */
     rsa_real restitution;
+    /** Contact stiffness in N/m of this box's contacts (> 0 with contact_damping > 0: a soft
+     *  contact, Bullet's setContactStiffnessAndDamping; 0 and 0: Bullet's rigid contact). */
+    rsa_real contact_stiffness;
+    /** Contact damping in N s/m (see contact_stiffness). */
+    rsa_real contact_damping;
 } rsa_box_desc;
 
 /** Creates an empty multibody world (btMultiBodyDynamicsWorld with btMultiBodyConstraintSolver)

@@ -92,6 +92,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rot: IDENTITY_ROT,
         friction: 1.0,
         restitution: 0.0,
+        contact_stiffness: 0.0,
+        contact_damping: 0.0,
     };
     m.add_box(&cube)?;
     let mut s = rsa_envs_bullet::MultiBodyState::new(1);

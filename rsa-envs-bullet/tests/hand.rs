@@ -134,6 +134,37 @@ fn the_cube_rests_on_the_idle_palm_for_1000_steps() {
     }
 }
 
+#[test]
+fn a_soft_cube_contact_sinks_by_its_weight_over_the_stiffness_and_stays_in_the_hand() {
+    // At rest on the level idle palm the four corner contacts of the cube's face carry its weight:
+    // springs of stiffness k per contact point sink by m g / 4k (0.1 kg at 200 N/m: 1.2 mm),
+    // Bullet's rigid contact by ~0.
+    let sink = |k: f32, d: f32| {
+        let cfg = HandManipulateConfig {
+            cube_contact_stiffness: k,
+            cube_contact_damping: d,
+            ..HandManipulateConfig::default()
+        };
+        let f = HandManipulateFactory::new("hand-manipulate", cfg).expect("factory");
+        let mut env = f.make_manipulate().expect("env");
+        let a = idle(&f);
+        for t in 0..250 {
+            env.step(&a).expect("step");
+            assert!(!env.is_irreversible(), "k {k}: dropped at step {t}");
+        }
+        env.palm_face_z() + 0.025 - env.cube().0[2]
+    };
+    let (rigid, soft, stiffer) = (sink(0.0, 0.0), sink(200.0, 10.0), sink(2000.0, 30.0));
+    let expected = 0.1 * 9.81 / (4.0 * 200.0);
+    assert!(rigid.abs() < 0.001, "rigid contact sinks {rigid} m");
+    assert!((soft - expected).abs() < 0.3 * expected, "soft contact sinks {soft} m, m g / 4k = {expected}");
+    assert!(stiffer > rigid && stiffer < 0.3 * soft, "k 2000 sinks {stiffer} m against {soft} at k 200");
+    // Half a soft contact is an error naming both fields.
+    let bad = HandManipulateConfig { cube_contact_stiffness: 200.0, ..HandManipulateConfig::default() };
+    let e = HandManipulateFactory::new("hand-manipulate", bad).unwrap_err().to_string();
+    assert!(e.contains("cube_contact_stiffness") && e.contains("cube_contact_damping"), "{e}");
+}
+
 fn tilt(f: &HandManipulateFactory, env: &mut HandManipulate, joint: usize, unit: f32) -> usize {
     let mut a = idle(f);
     a[joint] = unit;

@@ -200,6 +200,8 @@ fn state_set_get_round_trips_bit_exactly() {
             rot: IDENTITY_ROT,
             friction: 1.0,
             restitution: 0.0,
+            contact_stiffness: 0.0,
+            contact_damping: 0.0,
         })
         .expect("box");
     let pose = BodyPose {
@@ -209,6 +211,18 @@ fn state_set_get_round_trips_bit_exactly() {
         ang_vel: [0.0, 0.0, 0.5],
     };
     w.set_body_pose(cube, &pose).expect("set box");
+    // A soft contact needs both a stiffness and a damping.
+    let half_soft = BoxDesc {
+        half: [0.025; 3],
+        mass: 0.1,
+        pos: [3.0, 0.0, 1.0],
+        rot: IDENTITY_ROT,
+        friction: 1.0,
+        restitution: 0.0,
+        contact_stiffness: 100.0,
+        contact_damping: 0.0,
+    };
+    assert!(w.add_box(&half_soft).is_err());
     assert_eq!(w.body_pose(cube).expect("box pose"), pose);
     let ball = w
         .add_sphere(&SphereDesc {

@@ -19,6 +19,12 @@ pub struct BoxDesc {
     pub friction: Real,
     /// Restitution.
     pub restitution: Real,
+    /// Stiffness of this box's contacts in N/m: with `contact_damping`, both > 0, a soft contact
+    /// (Bullet's `setContactStiffnessAndDamping`, a spring-damper instead of the rigid
+    /// constraint); both 0: Bullet's rigid contact. Anything else is an error.
+    pub contact_stiffness: Real,
+    /// Damping of this box's contacts in N s/m (see `contact_stiffness`).
+    pub contact_damping: Real,
 }
 
 /// Pose and velocity of a rigid body, world frame.
@@ -64,6 +70,8 @@ impl World {
             rot: desc.rot,
             friction: desc.friction,
             restitution: desc.restitution,
+            contact_stiffness: desc.contact_stiffness,
+            contact_damping: desc.contact_damping,
         };
         let mut id = -1;
         // SAFETY: live, exclusively borrowed world; `raw_desc` and `id` are valid for the call.

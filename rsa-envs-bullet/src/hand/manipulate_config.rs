@@ -22,6 +22,13 @@ pub struct HandManipulateConfig {
     /// Friction coefficient of the cube; contacts use the product with the hand's 1.0, so the cube
     /// slides off a palm tilted beyond atan(0.4) = 22 degrees (default: 0.4).
     pub cube_friction: f32,
+    /// Stiffness of each of the cube's contact points in N/m (a face resting flat has four); with
+    /// `cube_contact_damping`, both > 0, a soft spring-damper contact like MuJoCo's (GR's `solref`
+    /// 0.02 s on the 0.071 kg block is about 200 N/m and 7.5 N s/m for the whole contact); both 0
+    /// (default): Bullet's rigid contact.
+    pub cube_contact_stiffness: f32,
+    /// Damping of the cube's contacts in N s/m (default: 0; see `cube_contact_stiffness`).
+    pub cube_contact_damping: f32,
     /// Rest position of the cube's centre on the palm, as (x, z) in the palm frame (x across the
     /// palm towards the thumb, z from the wrist towards the fingers) in metres (default: [-0.014, 0.045]: towards the little finger, so that even a cube turned
     /// by 45 degrees clears the thumb).
@@ -74,6 +81,8 @@ impl Default for HandManipulateConfig {
             cube_size: 0.05,
             cube_mass: 0.1,
             cube_friction: 0.4,
+            cube_contact_stiffness: 0.0,
+            cube_contact_damping: 0.0,
             cube_palm_position: [-0.014, 0.045],
             position_eps: 0.01,
             rotation_eps: 0.1,
@@ -112,6 +121,15 @@ impl HandManipulateConfig {
         }
         if !(self.cube_friction.is_finite() && (0.0..=10.0).contains(&self.cube_friction)) {
             return Err(field_err("cube_friction", self.cube_friction, "must be in [0, 10]".into()));
+        }
+        let (k, d) = (self.cube_contact_stiffness, self.cube_contact_damping);
+        let soft = k.is_finite() && d.is_finite() && k > 0.0 && d > 0.0;
+        if !(soft || (k == 0.0 && d == 0.0)) {
+            return Err(field_err(
+                "cube_contact_stiffness",
+                format!("{k} (cube_contact_damping = {d})"),
+                "`cube_contact_stiffness` and `cube_contact_damping` must both be finite and > 0 (a soft contact) or both 0 (rigid)".into(),
+            ));
         }
         let non_negative = [
             ("initial_noise", self.initial_noise),

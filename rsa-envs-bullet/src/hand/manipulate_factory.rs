@@ -70,6 +70,8 @@ impl HandManipulateFactory {
                 rot: IDENTITY_ROT,
                 friction: Real::from(cfg.cube_friction),
                 restitution: 0.0,
+                contact_stiffness: Real::from(cfg.cube_contact_stiffness),
+                contact_damping: Real::from(cfg.cube_contact_damping),
             },
             floor_top: face - f64::from(cfg.floor_depth),
         };
