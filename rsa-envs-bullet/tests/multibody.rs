@@ -192,18 +192,17 @@ fn state_set_get_round_trips_bit_exactly() {
         ([0.3, -0.2, 0.7], &[0.4, -0.6][..], &[3.0, -4.0][..])
     );
     // A free box next to the multibody: its pose round-trips too, and it falls under gravity.
-    let cube = w
-        .add_box(&BoxDesc {
-            half: [0.025; 3],
-            mass: 0.1,
-            pos: [2.0, 0.0, 1.0],
-            rot: IDENTITY_ROT,
-            friction: 1.0,
-            restitution: 0.0,
-            contact_stiffness: 0.0,
-            contact_damping: 0.0,
-        })
-        .expect("box");
+    let cube_desc = BoxDesc {
+        half: [0.025; 3],
+        mass: 0.1,
+        pos: [2.0, 0.0, 1.0],
+        rot: IDENTITY_ROT,
+        friction: 1.0,
+        restitution: 0.0,
+        contact_stiffness: 0.0,
+        contact_damping: 0.0,
+    };
+    let cube = w.add_box(&cube_desc).expect("box");
     let pose = BodyPose {
         pos: [2.0, 1.0, 0.5],
         rot: [0.0, 0.6, 0.0, 0.8],
@@ -212,17 +211,7 @@ fn state_set_get_round_trips_bit_exactly() {
     };
     w.set_body_pose(cube, &pose).expect("set box");
     // A soft contact needs both a stiffness and a damping.
-    let half_soft = BoxDesc {
-        half: [0.025; 3],
-        mass: 0.1,
-        pos: [3.0, 0.0, 1.0],
-        rot: IDENTITY_ROT,
-        friction: 1.0,
-        restitution: 0.0,
-        contact_stiffness: 100.0,
-        contact_damping: 0.0,
-    };
-    assert!(w.add_box(&half_soft).is_err());
+    assert!(w.add_box(&BoxDesc { pos: [3.0, 0.0, 1.0], contact_stiffness: 100.0, ..cube_desc }).is_err());
     assert_eq!(w.body_pose(cube).expect("box pose"), pose);
     let ball = w
         .add_sphere(&SphereDesc {
