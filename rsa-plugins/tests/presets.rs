@@ -7,9 +7,10 @@ use rsa_plugins::{ExperimentConfig, PluginKind, PluginSection, Registry};
 const RESOLVED: &str = include_str!("fixtures/resolved-defaults.toml");
 
 /// Fields added to a config type after the fixtures were recorded, as `(marker, field)`: a table
-/// holding `marker` (SAC's `actor`, RSA's `sie_hindsight`, the ant's `gear`) gained `field`. They are removed before
+/// holding `marker` (SAC's `actor`, RSA's `sie_hindsight`, the ant's `gear`, HandManipulate's
+/// `cube_palm_position`) gained `field`. They are removed before
 /// comparing, so the fixtures keep recording what main resolved before presets.
-const ADDED_SINCE_FIXTURES: [(&str, &str); 7] = [
+const ADDED_SINCE_FIXTURES: [(&str, &str); 9] = [
     ("actor", "normalize_inputs"),
     ("actor", "input_clip"),
     ("sie_hindsight", "sie_label_aborts"),
@@ -17,6 +18,8 @@ const ADDED_SINCE_FIXTURES: [(&str, &str); 7] = [
     ("gear", "pit_drag"),
     ("gear", "pit_joint_drag"),
     ("gear", "flip_is_irreversible"),
+    ("cube_palm_position", "cube_contact_stiffness"),
+    ("cube_palm_position", "cube_contact_damping"),
 ];
 
 /// `table` without the fields of [`ADDED_SINCE_FIXTURES`], at every depth.
