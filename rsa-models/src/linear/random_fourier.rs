@@ -18,11 +18,10 @@ impl RandomFourier {
     /// Draws the frequencies from `rng` (the caller owns the stream, so the map is reproducible).
     pub fn new(input_dim: usize, n_features: usize, lengthscale: f32, rng: &mut rsa_core::Rng) -> Self {
         // Drawn frequency by frequency (w_k for k = 0, 1, ...), stored transposed.
-        let w: Vec<f32> = (0..n_features * input_dim).map(|_| rsa_core::normal(rng) / lengthscale).collect();
-        let mut w_t = vec![0.0; w.len()];
-        for (k, wk) in w.chunks_exact(input_dim).enumerate() {
-            for (j, &v) in wk.iter().enumerate() {
-                w_t[j * n_features + k] = v;
+        let mut w_t = vec![0.0; n_features * input_dim];
+        for k in 0..n_features {
+            for j in 0..input_dim {
+                w_t[j * n_features + k] = rsa_core::normal(rng) / lengthscale;
             }
         }
         let b = (0..n_features).map(|_| rsa_core::uniform(rng, 0.0, std::f32::consts::TAU)).collect();
