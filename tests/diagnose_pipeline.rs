@@ -182,6 +182,21 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
         assert!((mean(8) - want_i).abs() < 1e-5, "mean I {} vs the report's {want_i}", mean(8));
         assert!((mean(9) - want_reached).abs() < 1e-9, "reached {} vs the report's {want_reached}", mean(9));
     }
+    // The estimator's own pairs at the last checkpoint: oldest first, labels in [0, 1], the
+    // hindsight pairs among them positive.
+    let last = r.checkpoints.last().expect("a checkpoint").env_step.to_string();
+    let csv =
+        std::fs::read_to_string(out.estimator_csv.as_ref().expect("RSA exposes its pairs")).expect("csv");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("env_step,order,s0,s1,s2,s3,g0,g1,label"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(!rows.is_empty());
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!((row[0], row[1]), (last.as_str(), k.to_string().as_str()), "row {k}");
+    }
+    let labels: Vec<f64> = rows.iter().map(|row| row[8].parse().expect("label")).collect();
+    assert!(labels.iter().all(|l| (0.0..=1.0).contains(l)), "labels in [0, 1]");
+    assert!(labels.contains(&1.0), "hindsight pairs are positives");
     let table = r.table();
     assert_eq!(
         table

@@ -54,6 +54,23 @@ impl BufferRows {
     }
 }
 
+/// The labelled `(s, g, e)` pairs an agent's `I(s, g)` is fitted to (Eq. 3 and any hindsight
+/// pairs), oldest first, read by [`AgentProbe::estimator_pairs`].
+///
+/// # Shapes
+/// `states`: `n x S`, `goals`: `n x G`, `labels`: `n` (`e in [0, 1]`), row-major.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EstimatorPairs {
+    /// Pairs.
+    pub n: usize,
+    /// States `s`.
+    pub states: Vec<f32>,
+    /// Goals `g`.
+    pub goals: Vec<f32>,
+    /// Labels `e`.
+    pub labels: Vec<f32>,
+}
+
 /// Batched read access to the models behind an agent's decisions.
 ///
 /// Querying may touch model scratch memory (hence `&mut self`) but must not change what the agent
@@ -94,6 +111,13 @@ pub trait AgentProbe {
     /// (`n x G`, row-major), for pictures of the informative sets the agent actually chooses
     /// among (Fig. 5/6); `None` (the default) when the agent keeps no such set or it is empty.
     fn goal_candidates(&self) -> Option<&[f32]> {
+        None
+    }
+
+    /// The pairs the agent's `I` is fitted to, oldest first, so its data can be studied apart
+    /// from its model (`rsa diagnose` writes them as `estimator_pairs.csv`); `None` (the
+    /// default) when the agent keeps none or holds none yet.
+    fn estimator_pairs(&self) -> Option<EstimatorPairs> {
         None
     }
 

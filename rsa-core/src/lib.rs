@@ -31,7 +31,7 @@ pub mod trainer;
 
 pub use achieved_goal_map::{AchievedGoalMap, GoalFn};
 pub use agent::{Agent, AgentEvent, Feedback, Phase, ResetCause, StepRecord, assert_send};
-pub use agent_probe::{AgentProbe, BufferRows, ProbeBuffer, assert_probe_shapes};
+pub use agent_probe::{AgentProbe, BufferRows, EstimatorPairs, ProbeBuffer, assert_probe_shapes};
 pub use bare_loop::{BareLoop, Peer};
 pub use checkpoint::{Checkpoint, as_json, bytes_b64, from_bytes, to_bytes};
 pub use data_request::DataRequest;

@@ -11,9 +11,9 @@ use rsa_plugins::{Experiment, Registry};
 
 use super::{
     CheckpointDiagnosis, CheckpointPairs, DiagnoseReport, DiagnoseSettings, LabelledRows, PsiReport,
-    PsiSource, SETTLE_STEPS, TruthPairs, buffer_rows, chosen_informative_sets, draw_reliability, grid_rows,
-    informative_sets, pair_outcomes_csv, psi_of, read_aborts, resolve_lambda3, rollout_outcomes,
-    score_aborts, score_psi, score_reachability, step_reach,
+    PsiSource, SETTLE_STEPS, TruthPairs, buffer_rows, chosen_informative_sets, draw_reliability,
+    estimator_pairs_csv, grid_rows, informative_sets, pair_outcomes_csv, psi_of, read_aborts,
+    resolve_lambda3, rollout_outcomes, score_aborts, score_psi, score_reachability, step_reach,
 };
 use crate::render::RenderError;
 use crate::render_task::task_layout;
@@ -69,6 +69,8 @@ pub struct DiagnoseOutput {
     pub png: PathBuf,
     /// `reachability_pairs.csv`.
     pub pairs_csv: PathBuf,
+    /// `estimator_pairs.csv`, when the agent exposes the pairs its `I` is fitted to.
+    pub estimator_csv: Option<PathBuf>,
 }
 
 /// The grids of a 2-D maze task.
@@ -195,6 +197,7 @@ pub fn diagnose_run(
     let mut after_step = 0;
     let mut empty_buffers = vec![];
     let mut pair_rows = vec![];
+    let mut fitted_to = None;
     for i in evenly_spaced(all.len(), opts.max_checkpoints) {
         let t0 = Instant::now();
         let env_step = exp.trainer.load_checkpoint(&all[i])?;
@@ -207,6 +210,7 @@ pub fn diagnose_run(
         probe.reachability(&pairs.states, &pairs.goals, &mut pred);
         let reachability = score_reachability(&pred, &truth, &pairs, horizon);
         pair_rows.push(CheckpointPairs { env_step, predicted: pred, reached: truth });
+        fitted_to = probe.estimator_pairs().map(|p| (env_step, p));
 
         let mut rng = stream(opts.seed, "diagnose/buffers");
         let drawn: Vec<(ProbeBuffer, rsa_core::BufferRows)> = [ProbeBuffer::Reset, ProbeBuffer::Forward]
@@ -278,6 +282,15 @@ pub fn diagnose_run(
     let (json, png) = (out.join("diagnose.json"), out.join("reliability.png"));
     let csv = out.join("reachability_pairs.csv");
     std::fs::write(&csv, pair_outcomes_csv(&pairs, &pair_rows)).map_err(|e| VizError::io(&csv, e))?;
+    let estimator_csv = match fitted_to {
+        Some((step, p)) => {
+            let path = out.join("estimator_pairs.csv");
+            let text = estimator_pairs_csv(step, &p, spec.state_dim, spec.goal_dim);
+            std::fs::write(&path, text).map_err(|e| VizError::io(&path, e))?;
+            Some(path)
+        }
+        None => None,
+    };
     let title = format!("I(s, g) reliability: {} on {}", algorithm, cfg.task.kind);
     draw_reliability(&checkpoints, &title, &png)?;
     let report = DiagnoseReport {
@@ -298,10 +311,14 @@ pub fn diagnose_run(
         },
         notes,
         checkpoints,
-        files: vec![json.display().to_string(), png.display().to_string(), csv.display().to_string()],
+        files: [Some(&json), Some(&png), Some(&csv), estimator_csv.as_ref()]
+            .into_iter()
+            .flatten()
+            .map(|p| p.display().to_string())
+            .collect(),
     };
     let text = serde_json::to_string_pretty(&report)
         .map_err(|e| VizError::Unsupported(format!("serialising {}: {e}", json.display())))?;
     std::fs::write(&json, text).map_err(|e| VizError::io(&json, e))?;
-    Ok(DiagnoseOutput { report, json, png, pairs_csv: csv })
+    Ok(DiagnoseOutput { report, json, png, pairs_csv: csv, estimator_csv })
 }

@@ -4,6 +4,7 @@
 mod aborts;
 mod calibration;
 mod diagnose_run;
+mod estimator_pairs;
 mod informative_sets;
 mod pair_outcomes;
 mod psi_truth;
@@ -15,6 +16,7 @@ mod roc;
 pub use aborts::{AbortRecord, AbortReport, read_aborts, score_aborts, step_reach};
 pub use calibration::{RELIABILITY_BINS, ReliabilityBin, brier_score, reliability};
 pub use diagnose_run::{DiagnoseOptions, DiagnoseOutput, diagnose_run};
+pub use estimator_pairs::estimator_pairs_csv;
 pub use informative_sets::{InformativeSet, chosen_informative_sets, informative_sets};
 pub use pair_outcomes::{CheckpointPairs, pair_outcomes_csv};
 pub use psi_truth::{

@@ -3,7 +3,7 @@
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
-use crate::{PairBatch, Rng};
+use crate::{EstimatorPairs, PairBatch, Rng};
 
 /// A ring of labelled pairs with scratch space for minibatches and windows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -73,10 +73,42 @@ impl LabelledPairs {
         self.copy_rows((total - n..total).map(move |a| (a % cap) as usize))
     }
 
+    /// Every pair held, oldest first.
+    pub fn all(&self) -> EstimatorPairs {
+        let (n, cap, total) = (self.len() as u64, self.capacity as u64, self.total);
+        let mut out = EstimatorPairs { n: n as usize, ..Default::default() };
+        for i in (total - n..total).map(|a| (a % cap) as usize) {
+            out.states.extend_from_slice(&self.states[i * self.state_dim..(i + 1) * self.state_dim]);
+            out.goals.extend_from_slice(&self.goals[i * self.goal_dim..(i + 1) * self.goal_dim]);
+            out.labels.push(self.labels[i]);
+        }
+        out
+    }
+
     /// `size` pairs drawn uniformly.
     pub fn minibatch(&mut self, size: usize, rng: &mut Rng) -> PairBatch<'_> {
         let len = self.len();
         let rows: Vec<usize> = (0..size).map(|_| rng.random_range(0..len)).collect();
         self.copy_rows(rows.into_iter())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_reads_the_ring_oldest_first_after_it_wrapped() {
+        let mut b = LabelledPairs::new(2, 1, 3);
+        for k in 0..5 {
+            let v = k as f32;
+            b.push(&[v, -v], &[10.0 + v], f32::from(k % 2 == 0));
+        }
+        let all = b.all();
+        assert_eq!(all.n, 3);
+        assert_eq!(all.states, [2.0, -2.0, 3.0, -3.0, 4.0, -4.0]);
+        assert_eq!(all.goals, [12.0, 13.0, 14.0]);
+        assert_eq!(all.labels, [1.0, 0.0, 1.0]);
+        assert_eq!(all.states, b.window(3).states, "the same rows as the full window");
     }
 }

@@ -3,7 +3,7 @@
 //! `pi_r`'s `B_r` and `pi_f`'s; the goal candidates the reservoir `G`.
 
 use super::Rsa;
-use crate::{AgentProbe, BufferRows, ProbeBuffer, Rng, assert_probe_shapes};
+use crate::{AgentProbe, BufferRows, EstimatorPairs, ProbeBuffer, Rng, assert_probe_shapes};
 
 impl AgentProbe for Rsa {
     fn state_dim(&self) -> usize {
@@ -40,6 +40,10 @@ impl AgentProbe for Rsa {
     /// selection and are not part of it).
     fn goal_candidates(&self) -> Option<&[f32]> {
         (!self.candidates.is_empty()).then(|| self.candidates.goals())
+    }
+
+    fn estimator_pairs(&self) -> Option<EstimatorPairs> {
+        (!self.b_f.is_empty()).then(|| self.b_f.all())
     }
 
     fn sample_buffer(&self, buffer: ProbeBuffer, n: usize, rng: &mut Rng) -> Option<BufferRows> {
