@@ -169,7 +169,7 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
     // The pairs file: a row per checkpoint and pair, whose mean I and success rate are the report's.
     let csv = std::fs::read_to_string(&out.pairs_csv).expect("pairs csv");
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("env_step,set,s0,s1,s2,s3,g0,g1,i,reached"));
+    assert_eq!(lines.next(), Some("env_step,set,s0,s1,s2,s3,g0,g1,i,reached,v"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     for c in &r.checkpoints {
         let mine: Vec<&Vec<&str>> = rows.iter().filter(|row| row[0] == c.env_step.to_string()).collect();
@@ -188,7 +188,7 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
     let csv =
         std::fs::read_to_string(out.estimator_csv.as_ref().expect("RSA exposes its pairs")).expect("csv");
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("env_step,order,s0,s1,s2,s3,g0,g1,label"));
+    assert_eq!(lines.next(), Some("env_step,order,s0,s1,s2,s3,g0,g1,label,v"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert!(!rows.is_empty());
     for (k, row) in rows.iter().enumerate() {

@@ -96,6 +96,18 @@ pub trait AgentProbe {
     /// `states`: `n x S`, `actions`: `n x A`, `out`: `n`, row-major.
     fn successor_features(&mut self, states: &[f32], actions: &[f32], out: &mut [f32]);
 
+    /// The forward policy's own value of reaching each goal, `V(s_i, g_i) = Q(s_i, g_i,
+    /// pi(s_i, g_i))` with its greedy action, written to `out`; `false` (the default, `out`
+    /// untouched) when the agent has no goal-conditioned critic. For comparing `I` with what the
+    /// critic knows (`rsa diagnose`'s `v` columns).
+    ///
+    /// # Shapes
+    /// `states`: `n x S`, `goals`: `n x G`, `out`: `n`, row-major.
+    fn forward_value(&mut self, states: &[f32], goals: &[f32], out: &mut [f32]) -> bool {
+        let _ = (states, goals, out);
+        false
+    }
+
     /// The informative band `[lambda1, lambda2]` of `I` (Eq. 2), if the agent has one.
     fn informative_band(&self) -> Option<(f32, f32)> {
         None

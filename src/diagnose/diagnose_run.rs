@@ -209,8 +209,14 @@ pub fn diagnose_run(
         let mut pred = vec![0.0; pairs.len()];
         probe.reachability(&pairs.states, &pairs.goals, &mut pred);
         let reachability = score_reachability(&pred, &truth, &pairs, horizon);
-        pair_rows.push(CheckpointPairs { env_step, predicted: pred, reached: truth });
-        fitted_to = probe.estimator_pairs().map(|p| (env_step, p));
+        let mut value = vec![0.0; pairs.len()];
+        let value = probe.forward_value(&pairs.states, &pairs.goals, &mut value).then_some(value);
+        pair_rows.push(CheckpointPairs { env_step, predicted: pred, reached: truth, value });
+        fitted_to = probe.estimator_pairs().map(|p| {
+            let mut v = vec![0.0; p.n];
+            let v = probe.forward_value(&p.states, &p.goals, &mut v).then_some(v);
+            (env_step, p, v)
+        });
 
         let mut rng = stream(opts.seed, "diagnose/buffers");
         let drawn: Vec<(ProbeBuffer, rsa_core::BufferRows)> = [ProbeBuffer::Reset, ProbeBuffer::Forward]
@@ -283,9 +289,9 @@ pub fn diagnose_run(
     let csv = out.join("reachability_pairs.csv");
     std::fs::write(&csv, pair_outcomes_csv(&pairs, &pair_rows)).map_err(|e| VizError::io(&csv, e))?;
     let estimator_csv = match fitted_to {
-        Some((step, p)) => {
+        Some((step, p, v)) => {
             let path = out.join("estimator_pairs.csv");
-            let text = estimator_pairs_csv(step, &p, spec.state_dim, spec.goal_dim);
+            let text = estimator_pairs_csv(step, &p, v.as_deref(), spec.state_dim, spec.goal_dim);
             std::fs::write(&path, text).map_err(|e| VizError::io(&path, e))?;
             Some(path)
         }

@@ -15,10 +15,12 @@ pub struct CheckpointPairs {
     pub predicted: Vec<f32>,
     /// The greedy rollout's outcome per pair.
     pub reached: Vec<bool>,
+    /// The forward policy's value `V(s, g)` per pair, when the agent has a critic.
+    pub value: Option<Vec<f32>>,
 }
 
-/// The CSV text: a header `env_step,set,s0..s{n-1},g0..g{m-1},i,reached`, then one row per
-/// checkpoint and pair (`reached` is 0 or 1).
+/// The CSV text: a header `env_step,set,s0..s{n-1},g0..g{m-1},i,reached,v`, then one row per
+/// checkpoint and pair (`reached` is 0 or 1; `v` the forward critic's value, empty without one).
 ///
 /// # Panics
 /// If a checkpoint's `predicted` or `reached` does not have one value per pair.
@@ -31,10 +33,12 @@ pub fn pair_outcomes_csv(pairs: &TruthPairs, checkpoints: &[CheckpointPairs]) ->
     for i in 0..pairs.goal_dim {
         let _ = write!(out, ",g{i}");
     }
-    out.push_str(",i,reached\n");
+    out.push_str(",i,reached,v\n");
     for c in checkpoints {
         assert!(
-            c.predicted.len() == pairs.len() && c.reached.len() == pairs.len(),
+            c.predicted.len() == pairs.len()
+                && c.reached.len() == pairs.len()
+                && c.value.as_ref().is_none_or(|v| v.len() == pairs.len()),
             "pair_outcomes_csv: one value per pair"
         );
         for k in 0..pairs.len() {
@@ -42,7 +46,11 @@ pub fn pair_outcomes_csv(pairs: &TruthPairs, checkpoints: &[CheckpointPairs]) ->
             for v in pairs.state(k).iter().chain(pairs.goal(k)) {
                 let _ = write!(out, ",{v}");
             }
-            let _ = writeln!(out, ",{},{}", c.predicted[k], u8::from(c.reached[k]));
+            let _ = write!(out, ",{},{},", c.predicted[k], u8::from(c.reached[k]));
+            if let Some(v) = &c.value {
+                let _ = write!(out, "{}", v[k]);
+            }
+            out.push('\n');
         }
     }
     out
@@ -63,19 +71,24 @@ mod tests {
             sets: vec![PairSet::Task, PairSet::Fig6Start],
         };
         let cps = [
-            CheckpointPairs { env_step: 10, predicted: vec![0.75, 0.125], reached: vec![true, false] },
-            CheckpointPairs { env_step: 20, predicted: vec![0.5, 1.0], reached: vec![false, true] },
+            CheckpointPairs { env_step: 10, predicted: vec![0.75, 0.125], reached: vec![true, false], value: None },
+            CheckpointPairs {
+                env_step: 20,
+                predicted: vec![0.5, 1.0],
+                reached: vec![false, true],
+                value: Some(vec![-2.5, -0.5]),
+            },
         ];
         let text = pair_outcomes_csv(&pairs, &cps);
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(
             lines,
             [
-                "env_step,set,s0,s1,g0,i,reached",
-                "10,task,0.5,-1,0.25,0.75,1",
-                "10,fig6_start,2,3,4,0.125,0",
-                "20,task,0.5,-1,0.25,0.5,0",
-                "20,fig6_start,2,3,4,1,1",
+                "env_step,set,s0,s1,g0,i,reached,v",
+                "10,task,0.5,-1,0.25,0.75,1,",
+                "10,fig6_start,2,3,4,0.125,0,",
+                "20,task,0.5,-1,0.25,0.5,0,-2.5",
+                "20,fig6_start,2,3,4,1,1,-0.5",
             ]
         );
     }

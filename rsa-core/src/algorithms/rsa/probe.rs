@@ -3,7 +3,7 @@
 //! `pi_r`'s `B_r` and `pi_f`'s; the goal candidates the reservoir `G`.
 
 use super::Rsa;
-use crate::{AgentProbe, BufferRows, EstimatorPairs, ProbeBuffer, Rng, assert_probe_shapes};
+use crate::{ActMode, AgentProbe, BufferRows, EstimatorPairs, ProbeBuffer, Rng, assert_probe_shapes};
 
 impl AgentProbe for Rsa {
     fn state_dim(&self) -> usize {
@@ -26,6 +26,14 @@ impl AgentProbe for Rsa {
     fn successor_features(&mut self, states: &[f32], actions: &[f32], out: &mut [f32]) {
         assert_probe_shapes(states, self.psi.state_dim(), actions, self.psi.action_dim(), out);
         self.psi.predict(states, actions, out);
+    }
+
+    fn forward_value(&mut self, states: &[f32], goals: &[f32], out: &mut [f32]) -> bool {
+        assert_probe_shapes(states, self.task.spec.state_dim, goals, self.task.spec.goal_dim, out);
+        let mut actions = vec![0.0; out.len() * self.task.spec.action_dim];
+        let learner = self.pi_f.learner_mut();
+        learner.act_batch(states, goals, ActMode::Greedy, &mut actions);
+        learner.q_value(states, goals, &actions, out).is_ok()
     }
 
     fn informative_band(&self) -> Option<(f32, f32)> {
