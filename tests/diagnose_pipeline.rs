@@ -197,6 +197,19 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
     let labels: Vec<f64> = rows.iter().map(|row| row[8].parse().expect("label")).collect();
     assert!(labels.iter().all(|l| (0.0..=1.0).contains(l)), "labels in [0, 1]");
     assert!(labels.contains(&1.0), "hindsight pairs are positives");
+    // The psi rows of the last checkpoint: per source as many rows, and as many trap rows, as
+    // its score counted.
+    let csv = std::fs::read_to_string(&out.psi_csv).expect("psi rows csv");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("env_step,source,s0,s1,s2,s3,a0,a1,psi,trap"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let last_psi = &r.checkpoints.last().expect("a checkpoint").psi;
+    for score in &last_psi.sources {
+        let mine: Vec<&Vec<&str>> = rows.iter().filter(|row| row[1] == score.source.name()).collect();
+        assert_eq!(mine.len(), score.n_trap + score.n_reversible, "{:?}", score.source);
+        assert_eq!(mine.iter().filter(|row| row[9] == "1").count(), score.n_trap, "{:?}", score.source);
+        assert!(mine.iter().all(|row| row[0] == last && row[8].parse::<f32>().is_ok_and(f32::is_finite)));
+    }
     let table = r.table();
     assert_eq!(
         table

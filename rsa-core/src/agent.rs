@@ -58,7 +58,7 @@ pub enum AgentEvent {
         goal: Vec<f32>,
         /// Its informativeness score (mean I over reset-buffer states), if scored.
         score: Option<f32>,
-        /// How it was chosen (`informative`, `nearest_band`, `reuse`, `failure_endpoint`, `random`).
+        /// How it was chosen (`informative`, `nearest_band`, `reuse`, `failure_endpoint`, `uniform`, `explore`, `random`).
         how: String,
     },
     /// A phase ended and another began.
@@ -67,7 +67,7 @@ pub enum AgentEvent {
         from: Phase,
         /// Phase that begins.
         to: Phase,
-        /// Why (`success`, `horizon`, `informative_state`, `abort`, ...).
+        /// Why (`success`, `horizon`, `informative_state`, `t_reset`, `reset_len`, `abort`, ...).
         reason: String,
         /// The env state when the switch was reported (the trainer fills it in after the step in
         /// which the agent switched; empty from an agent, and in runs written before it was

@@ -12,7 +12,7 @@ use rsa_plugins::{Experiment, Registry};
 use super::{
     CheckpointDiagnosis, CheckpointPairs, DiagnoseReport, DiagnoseSettings, LabelledRows, PsiReport,
     PsiSource, SETTLE_STEPS, TruthPairs, buffer_rows, chosen_informative_sets, draw_reliability,
-    estimator_pairs_csv, grid_rows, informative_sets, pair_outcomes_csv, psi_of, read_aborts,
+    estimator_pairs_csv, grid_rows, informative_sets, pair_outcomes_csv, psi_of, psi_rows_csv, read_aborts,
     resolve_lambda3, rollout_outcomes, score_aborts, score_psi, score_reachability, step_reach,
 };
 use crate::render::RenderError;
@@ -71,6 +71,8 @@ pub struct DiagnoseOutput {
     pub pairs_csv: PathBuf,
     /// `estimator_pairs.csv`, when the agent exposes the pairs its `I` is fitted to.
     pub estimator_csv: Option<PathBuf>,
+    /// `psi_rows.csv`: the last checkpoint's labelled psi rows.
+    pub psi_csv: PathBuf,
 }
 
 /// The grids of a 2-D maze task.
@@ -198,6 +200,7 @@ pub fn diagnose_run(
     let mut empty_buffers = vec![];
     let mut pair_rows = vec![];
     let mut fitted_to = None;
+    let mut psi_text = String::new();
     for i in evenly_spaced(all.len(), opts.max_checkpoints) {
         let t0 = Instant::now();
         let env_step = exp.trainer.load_checkpoint(&all[i])?;
@@ -242,6 +245,7 @@ pub fn diagnose_run(
         let sources =
             labelled.iter().zip(&psis).map(|(r, p)| score_psi(r, p, lambda3.map(|l| l.0))).collect();
         let psi = PsiReport { lambda3: lambda3.map(|l| l.0), lambda3_source: lambda3.map(|l| l.1), sources };
+        psi_text = psi_rows_csv(env_step, &labelled, &psis, spec.state_dim, spec.action_dim);
 
         let informative = match &panels {
             Some(p) => {
@@ -288,6 +292,8 @@ pub fn diagnose_run(
     let (json, png) = (out.join("diagnose.json"), out.join("reliability.png"));
     let csv = out.join("reachability_pairs.csv");
     std::fs::write(&csv, pair_outcomes_csv(&pairs, &pair_rows)).map_err(|e| VizError::io(&csv, e))?;
+    let psi_csv = out.join("psi_rows.csv");
+    std::fs::write(&psi_csv, psi_text).map_err(|e| VizError::io(&psi_csv, e))?;
     let estimator_csv = match fitted_to {
         Some((step, p, v)) => {
             let path = out.join("estimator_pairs.csv");
@@ -317,7 +323,7 @@ pub fn diagnose_run(
         },
         notes,
         checkpoints,
-        files: [Some(&json), Some(&png), Some(&csv), estimator_csv.as_ref()]
+        files: [Some(&json), Some(&png), Some(&csv), Some(&psi_csv), estimator_csv.as_ref()]
             .into_iter()
             .flatten()
             .map(|p| p.display().to_string())
@@ -326,5 +332,5 @@ pub fn diagnose_run(
     let text = serde_json::to_string_pretty(&report)
         .map_err(|e| VizError::Unsupported(format!("serialising {}: {e}", json.display())))?;
     std::fs::write(&json, text).map_err(|e| VizError::io(&json, e))?;
-    Ok(DiagnoseOutput { report, json, png, pairs_csv: csv, estimator_csv })
+    Ok(DiagnoseOutput { report, json, png, pairs_csv: csv, estimator_csv, psi_csv })
 }

@@ -7,6 +7,7 @@ mod diagnose_run;
 mod estimator_pairs;
 mod informative_sets;
 mod pair_outcomes;
+mod psi_rows;
 mod psi_truth;
 mod reachability_truth;
 mod reliability_figure;
@@ -19,6 +20,7 @@ pub use diagnose_run::{DiagnoseOptions, DiagnoseOutput, diagnose_run};
 pub use estimator_pairs::estimator_pairs_csv;
 pub use informative_sets::{InformativeSet, chosen_informative_sets, informative_sets};
 pub use pair_outcomes::{CheckpointPairs, pair_outcomes_csv};
+pub use psi_rows::psi_rows_csv;
 pub use psi_truth::{
     LabelledRows, PsiSource, PsiSourceScore, SETTLE_STEPS, buffer_rows, grid_rows, psi_of, resolve_lambda3,
     score_psi, settle, trap_label,

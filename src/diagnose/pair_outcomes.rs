@@ -71,7 +71,12 @@ mod tests {
             sets: vec![PairSet::Task, PairSet::Fig6Start],
         };
         let cps = [
-            CheckpointPairs { env_step: 10, predicted: vec![0.75, 0.125], reached: vec![true, false], value: None },
+            CheckpointPairs {
+                env_step: 10,
+                predicted: vec![0.75, 0.125],
+                reached: vec![true, false],
+                value: None,
+            },
             CheckpointPairs {
                 env_step: 20,
                 predicted: vec![0.5, 1.0],

@@ -46,6 +46,12 @@ pub struct RsaConfig {
     pub task_goals_scored: usize,
     /// States from `B_r` averaged in the Eq. 1 score (default: 64).
     pub score_states: usize,
+    /// Probability of an exploration iteration (after the failure-endpoint rule): a goal drawn
+    /// uniformly among the scored candidates instead of from the informative set, pursued from
+    /// where the agent stands, with no reset phase (default: 0.0, the paper's Eq. 1 and 2). Our
+    /// addition: pairs `I` rates below `lambda1` are otherwise never tried, so `I` never learns
+    /// that they have become reachable (docs/algorithm.md).
+    pub goal_exploration: f32,
     /// Reward penalty of an aborted forward action and of reset actions judged irreversible
     /// (default: 5.0).
     pub penalty: f32,
@@ -116,6 +122,7 @@ impl Default for RsaConfig {
             candidates_scored: 128,
             task_goals_scored: 32,
             score_states: 64,
+            goal_exploration: 0.0,
             penalty: 5.0,
             reset_penalty: None,
             sf_warmup: 2000,
@@ -197,6 +204,9 @@ impl RsaConfig {
         }
         if !(self.sie_failure_prefix > 0.0 && self.sie_failure_prefix <= 1.0) {
             return bad("sie_failure_prefix", self.sie_failure_prefix.to_string(), "a number in (0, 1]");
+        }
+        if !(0.0..=1.0).contains(&self.goal_exploration) {
+            return bad("goal_exploration", self.goal_exploration.to_string(), "a probability in [0, 1]");
         }
         if !(self.bonus_scale.is_finite() && self.bonus_scale >= 0.0) {
             return bad("bonus_scale", self.bonus_scale.to_string(), "a number >= 0");

@@ -9,7 +9,8 @@ impl Rsa {
     /// Returns `(g_k, score, how)`. Rules, in order:
     /// 1. the last rollout failed by running out of time: its final achieved goal `m(s_T)`
     ///    (`failure_endpoint`, Fig. 1 right; both ablations keep this rule, as the paper says);
-    /// 2. ablation without SIE: uniform among candidates and task goals (`uniform`);
+    /// 2. ablation without SIE: uniform among candidates and task goals (`uniform`); with SIE,
+    ///    the same with probability `goal_exploration` (`explore`, our addition, default off);
     /// 3. the last rollout reached its goal and that goal is still informative: reuse it (`reuse`);
     /// 4. uniform among informative candidates (`informative`);
     /// 5. none informative: the candidate whose score is nearest the band (`nearest_band`).
@@ -33,6 +34,11 @@ impl Rsa {
         if !self.cfg.use_sie {
             let j = self.rng.random_range(0..n_g);
             return (cands[j * gd..(j + 1) * gd].to_vec(), None, "uniform");
+        }
+        // Drawn only when switched on, so that the default keeps the paper's random stream.
+        if self.cfg.goal_exploration > 0.0 && self.rng.random::<f32>() < self.cfg.goal_exploration {
+            let j = self.rng.random_range(0..n_g);
+            return (cands[j * gd..(j + 1) * gd].to_vec(), None, "explore");
         }
         let scores = self.score_goals(state);
         let (l1, l2) = (self.cfg.lambda1, self.cfg.lambda2);

@@ -212,7 +212,9 @@ impl Rsa {
         self.cur.g_k = g_k;
         self.cur.phase = Phase::Reset;
         self.cur.t = 0;
-        self.cur.reset_len = self.draw_reset_len();
+        // An exploration iteration pursues its goal from where the agent stands: the reset
+        // phase would otherwise carry it to where `I` rates the goal informative, near the goal.
+        self.cur.reset_len = if how == "explore" { 0 } else { self.draw_reset_len() };
         self.cur.out.goal_selected(self.cur.k, &self.cur.g_k, score, how);
     }
 
@@ -252,7 +254,13 @@ impl Agent for Rsa {
         }
         // Lines 8-9: an informative initial state (Eq. 2) or T_reset: go forward.
         if self.cur.phase == Phase::Reset && self.reset_phase_done(&obs.state) {
-            let reason = if self.cur.t >= self.cfg.t_reset { "t_reset" } else { "informative_state" };
+            let reason = if self.cur.t >= self.cfg.t_reset {
+                "t_reset"
+            } else if self.cur.t >= self.cur.reset_len {
+                "reset_len" // drawn (without SIE) or 0 (an exploration iteration)
+            } else {
+                "informative_state"
+            };
             self.owed.reset_rollout_ended = true;
             self.switch(Phase::Forward, reason, &obs.state, false);
             // The previous rollout's endpoint led to no manual reset before this rollout began.

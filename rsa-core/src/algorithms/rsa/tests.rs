@@ -428,3 +428,51 @@ fn a_failure_prefix_labels_only_the_start_of_a_timed_out_rollout() {
     let err = bad.validate("algorithm").expect_err("0 labels nothing");
     assert!(err.to_string().contains("sie_failure_prefix"), "{err}");
 }
+
+#[test]
+fn goal_exploration_draws_uniform_goals_pursued_from_where_the_agent_stands() {
+    let cfg = RsaConfig { sf_warmup: u64::MAX, goal_exploration: 1.0, ..RsaConfig::default() };
+    let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    let events = drive(&mut agent, &mut env, 1500);
+    let hows: Vec<&str> = events
+        .iter()
+        .filter_map(|e| match e {
+            AgentEvent::GoalSelected { how, .. } => Some(how.as_str()),
+            _ => None,
+        })
+        .collect();
+    assert!(hows.len() > 10, "{} goal selections", hows.len());
+    // Every selection is an exploration one, except right after a timed-out rollout.
+    assert!(hows.iter().all(|h| *h == "explore" || *h == "failure_endpoint"), "{hows:?}");
+    assert!(hows.contains(&"explore"));
+    // An exploration iteration has no reset phase: the forward phase begins at its first step.
+    let to_forward: Vec<&str> = events
+        .iter()
+        .filter_map(|e| match e {
+            AgentEvent::PhaseSwitch { to: Phase::Forward, reason, .. } => Some(reason.as_str()),
+            _ => None,
+        })
+        .collect();
+    let explored = hows.iter().filter(|h| **h == "explore").count();
+    assert!(
+        to_forward.iter().filter(|r| **r == "reset_len").count() >= explored.saturating_sub(1),
+        "{to_forward:?}"
+    );
+    let after_failures = hows.iter().filter(|h| **h == "failure_endpoint").count();
+    let searched = to_forward.iter().filter(|r| **r == "informative_state").count();
+    assert!(searched <= after_failures, "only a failure-endpoint goal has a reset phase: {to_forward:?}");
+
+    // Off (the default), the same room never explores.
+    let (mut agent, mut env) = rsa(RsaConfig { sf_warmup: u64::MAX, ..RsaConfig::default() }, 0.3, 2.0);
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    let events = drive(&mut agent, &mut env, 1500);
+    assert!(!events.iter().any(|e| matches!(e, AgentEvent::GoalSelected { how, .. } if how == "explore")));
+}
+
+#[test]
+fn goal_exploration_outside_zero_to_one_is_refused_naming_the_field() {
+    let cfg = RsaConfig { goal_exploration: 1.5, ..RsaConfig::default() };
+    let err = cfg.validate("algorithm").unwrap_err().to_string();
+    assert!(err.contains("algorithm.goal_exploration") && err.contains("[0, 1]"), "{err}");
+}
