@@ -13,6 +13,7 @@ Columns (AUC against the truth pairs):
   - knnK:       k-nearest-neighbour mean label on (m(s), g), k = K
   - hgb:        gradient-boosted trees on (m(s), g, m(s) - g, |m(s) - g|)
   - logit-rec:  `logit` with the pairs weighted by recency, exp(-(n - 1 - order) / (n / 3))
+  - logit+V:    `logit` with the forward critic's V(s, g) / 10 as one more feature (column v)
   - cov:        share of truth pairs with >= 5 fitted pairs within 0.5 (Euclidean, in (m(s), g))
   - I-cov, I-unc: the run's I on the covered and on the other truth pairs
 Point-maze runs only (m(s) = state[0:2], 2-D goals).
@@ -62,7 +63,7 @@ def main(runs):
 
     from sklearn.neighbors import NearestNeighbors
 
-    cols = ["I", "V", "logit", "knn25", "knn100", "knn400", "hgb", "logit-rec", "cov", "I-cov", "I-unc"]
+    cols = ["I", "V", "logit", "knn25", "knn100", "knn400", "hgb", "logit-rec", "logit+V", "cov", "I-cov", "I-unc"]
     print(f"{'run':40s} {'step':>6s} {'pairs':>6s} {'pos':>5s} {'truth':>5s} " + " ".join(f"{c:>9s}" for c in cols))
     agg = {c: [] for c in cols}
     for run in map(Path, runs):
@@ -87,6 +88,14 @@ def main(runs):
         row["logit"] = auc(logit(), y)
         n = len(lab)
         row["logit-rec"] = auc(logit(np.exp(-(n - 1 - fit["order"]) / (n / 3))), y)
+        fit_v = np.array([float(r["v"]) if r.get("v") not in (None, "") else np.nan for r in fit_rows])
+        if has_v and np.isfinite(fit_v).all():
+            m = LogisticRegression(C=1.0, fit_intercept=False, max_iter=5000)
+            m.fit(np.c_[default_features(fs, fg), fit_v / 10], lab)
+            v = np.array([float(r["v"]) for r in truth_rows])
+            row["logit+V"] = auc(m.predict_proba(np.c_[default_features(s, g), v / 10])[:, 1], y)
+        else:
+            row["logit+V"] = float("nan")
         for k in (25, 100, 400):
             m = KNeighborsRegressor(k).fit(np.c_[fs, fg], lab.astype(float))
             row[f"knn{k}"] = auc(m.predict(np.c_[s, g]), y)
