@@ -146,23 +146,25 @@ class Geodesic:
         return self.field(g)[self._cell(s)]
 
 
+def rbf(x, low, high, centres, width=0.6):
+    """Normalised RBF grid over 2-D points `x` (n x 2): `centres` per axis in the box [low, high],
+    sigma = width x spacing per axis; rows sum to one (as `RbfGrid` with `normalize = true`)."""
+    sp = [(high[d] - low[d]) / centres[d] for d in range(2)]
+    cs = [[low[d] + (k + 0.5) * sp[d] for k in range(centres[d])] for d in range(2)]
+    f = np.stack(
+        [
+            np.exp(-((x[:, 0] - cx) ** 2) / (2 * (width * sp[0]) ** 2) - ((x[:, 1] - cy) ** 2) / (2 * (width * sp[1]) ** 2))
+            for cx in cs[0]
+            for cy in cs[1]
+        ],
+        axis=1,
+    )
+    return f / np.maximum(f.sum(axis=1, keepdims=True), 1e-300)
+
+
 def pair_features(s, g, low=(0.0, 0.0), high=(5.0, 3.0), centres=(5, 3), width=0.6):
-    """The logistic SIE's default pair map: [1 | f(s) | f(g) | f(s) (x) f(g)]."""
-
-    def rbf(x):
-        sp = [(high[d] - low[d]) / centres[d] for d in range(2)]
-        cs = [[low[d] + (k + 0.5) * sp[d] for k in range(centres[d])] for d in range(2)]
-        f = np.stack(
-            [
-                np.exp(-((x[:, 0] - cx) ** 2) / (2 * (width * sp[0]) ** 2) - ((x[:, 1] - cy) ** 2) / (2 * (width * sp[1]) ** 2))
-                for cx in cs[0]
-                for cy in cs[1]
-            ],
-            axis=1,
-        )
-        return f / f.sum(axis=1, keepdims=True)
-
-    fs, fg = rbf(s), rbf(g)
+    """The logistic SIE's default pair map of the sixth session: [1 | f(s) | f(g) | f(s) (x) f(g)]."""
+    fs, fg = rbf(s, low, high, centres, width), rbf(g, low, high, centres, width)
     prod = (fs[:, :, None] * fg[:, None, :]).reshape(len(s), -1)
     return np.c_[np.ones(len(s)), fs, fg, prod]
 

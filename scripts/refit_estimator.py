@@ -27,21 +27,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from reachability_references import auc  # noqa: E402
-
-
-def rbf(x, low, high, centres, width=0.6):
-    sp = [(high[d] - low[d]) / centres[d] for d in range(2)]
-    cs = [[low[d] + (k + 0.5) * sp[d] for k in range(centres[d])] for d in range(2)]
-    f = np.stack(
-        [
-            np.exp(-((x[:, 0] - cx) ** 2) / (2 * (width * sp[0]) ** 2) - ((x[:, 1] - cy) ** 2) / (2 * (width * sp[1]) ** 2))
-            for cx in cs[0]
-            for cy in cs[1]
-        ],
-        axis=1,
-    )
-    return f / np.maximum(f.sum(axis=1, keepdims=True), 1e-300)
+from reachability_references import auc, rbf  # noqa: E402
 
 
 def default_features(s, g):

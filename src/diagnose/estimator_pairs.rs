@@ -6,6 +6,8 @@ use std::fmt::Write as _;
 
 use rsa_core::EstimatorPairs;
 
+use super::csv_text::{header, push_values};
+
 /// The CSV text: a header `env_step,order,s0..s{n-1},g0..g{m-1},label,v`, then one row per pair,
 /// `order` 0 for the oldest, `v` the forward critic's value at that checkpoint (empty without one).
 ///
@@ -28,20 +30,11 @@ pub fn estimator_pairs_csv(
         "estimator_pairs_csv: {} pairs of state_dim {state_dim} and goal_dim {goal_dim}",
         pairs.n
     );
-    let mut out = String::from("env_step,order");
-    for i in 0..state_dim {
-        let _ = write!(out, ",s{i}");
-    }
-    for i in 0..goal_dim {
-        let _ = write!(out, ",g{i}");
-    }
-    out.push_str(",label,v\n");
+    let mut out = header("env_step,order", &[("s", state_dim), ("g", goal_dim)], "label,v");
     for k in 0..pairs.n {
         let _ = write!(out, "{env_step},{k}");
-        let s = &pairs.states[k * state_dim..(k + 1) * state_dim];
-        for v in s.iter().chain(&pairs.goals[k * goal_dim..(k + 1) * goal_dim]) {
-            let _ = write!(out, ",{v}");
-        }
+        push_values(&mut out, &pairs.states[k * state_dim..(k + 1) * state_dim]);
+        push_values(&mut out, &pairs.goals[k * goal_dim..(k + 1) * goal_dim]);
         let _ = write!(out, ",{},", pairs.labels[k]);
         if let Some(v) = values {
             let _ = write!(out, "{}", v[k]);

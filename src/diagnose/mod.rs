@@ -3,6 +3,7 @@
 
 mod aborts;
 mod calibration;
+mod csv_text;
 mod diagnose_run;
 mod estimator_pairs;
 mod informative_sets;

@@ -4,6 +4,7 @@
 
 use std::fmt::Write as _;
 
+use super::csv_text::{header, push_values};
 use super::reachability_truth::TruthPairs;
 
 /// The rows of one checkpoint.
@@ -26,14 +27,7 @@ pub struct CheckpointPairs {
 /// If a checkpoint's `predicted` or `reached` does not have one value per pair.
 #[track_caller]
 pub fn pair_outcomes_csv(pairs: &TruthPairs, checkpoints: &[CheckpointPairs]) -> String {
-    let mut out = String::from("env_step,set");
-    for i in 0..pairs.state_dim {
-        let _ = write!(out, ",s{i}");
-    }
-    for i in 0..pairs.goal_dim {
-        let _ = write!(out, ",g{i}");
-    }
-    out.push_str(",i,reached,v\n");
+    let mut out = header("env_step,set", &[("s", pairs.state_dim), ("g", pairs.goal_dim)], "i,reached,v");
     for c in checkpoints {
         assert!(
             c.predicted.len() == pairs.len()
@@ -43,9 +37,7 @@ pub fn pair_outcomes_csv(pairs: &TruthPairs, checkpoints: &[CheckpointPairs]) ->
         );
         for k in 0..pairs.len() {
             let _ = write!(out, "{},{}", c.env_step, pairs.sets[k].name());
-            for v in pairs.state(k).iter().chain(pairs.goal(k)) {
-                let _ = write!(out, ",{v}");
-            }
+            push_values(&mut out, pairs.state(k).iter().chain(pairs.goal(k)));
             let _ = write!(out, ",{},{},", c.predicted[k], u8::from(c.reached[k]));
             if let Some(v) = &c.value {
                 let _ = write!(out, "{}", v[k]);

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use super::LabelledRows;
+use super::csv_text::{header, push_values};
 
 /// The CSV text: a header `env_step,source,s0..s{n-1},a0..a{m-1},psi,trap`, then one row per
 /// labelled row of every source (`trap` 0 or 1).
@@ -20,14 +21,7 @@ pub fn psi_rows_csv(
     action_dim: usize,
 ) -> String {
     assert_eq!(sources.len(), psis.len(), "psi_rows_csv: one psi vector per source");
-    let mut out = String::from("env_step,source");
-    for i in 0..state_dim {
-        let _ = write!(out, ",s{i}");
-    }
-    for i in 0..action_dim {
-        let _ = write!(out, ",a{i}");
-    }
-    out.push_str(",psi,trap\n");
+    let mut out = header("env_step,source", &[("s", state_dim), ("a", action_dim)], "psi,trap");
     for (rows, psi) in sources.iter().zip(psis) {
         let n = rows.trap.len();
         assert!(
@@ -37,9 +31,7 @@ pub fn psi_rows_csv(
         let states = rows.states.chunks_exact(state_dim);
         for ((k, s), a) in states.enumerate().zip(rows.actions.chunks_exact(action_dim)) {
             let _ = write!(out, "{env_step},{}", rows.source.name());
-            for v in s.iter().chain(a) {
-                let _ = write!(out, ",{v}");
-            }
+            push_values(&mut out, s.iter().chain(a));
             let _ = writeln!(out, ",{},{}", psi[k], u8::from(rows.trap[k]));
         }
     }
