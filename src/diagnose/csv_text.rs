@@ -24,6 +24,16 @@ pub fn push_values<'a>(out: &mut String, values: impl IntoIterator<Item = &'a f3
     }
 }
 
+/// Ends a row with `,v` (or a bare `,` for `None`, an empty last column) and a newline.
+pub fn end_row_with(out: &mut String, last: Option<f32>) {
+    match last {
+        Some(v) => {
+            let _ = writeln!(out, ",{v}");
+        }
+        None => out.push_str(",\n"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -37,5 +47,8 @@ mod tests {
         let mut row = String::from("7");
         push_values(&mut row, &[0.5, -1.0]);
         assert_eq!(row, "7,0.5,-1");
+        end_row_with(&mut row, Some(2.5));
+        end_row_with(&mut row, None);
+        assert_eq!(row, "7,0.5,-1,2.5\n,\n");
     }
 }

@@ -199,10 +199,15 @@ pub fn diagnose_run(
     let mut after_step = 0;
     let mut empty_buffers = vec![];
     let mut pair_rows = vec![];
+    // What only the last checkpoint writes: the estimator's pairs (with the critic's values) and
+    // the labelled psi rows.
     let mut fitted_to = None;
     let mut psi_text = String::new();
-    for i in evenly_spaced(all.len(), opts.max_checkpoints) {
+    let chosen = evenly_spaced(all.len(), opts.max_checkpoints);
+    let last = chosen.last().copied();
+    for i in chosen {
         let t0 = Instant::now();
+        let is_last = Some(i) == last;
         let env_step = exp.trainer.load_checkpoint(&all[i])?;
         let agent = exp.trainer.agent_mut();
         let truth = rollout_outcomes(agent, env.as_mut(), &pairs, horizon)?;
@@ -215,11 +220,13 @@ pub fn diagnose_run(
         let mut value = vec![0.0; pairs.len()];
         let value = probe.forward_value(&pairs.states, &pairs.goals, &mut value).then_some(value);
         pair_rows.push(CheckpointPairs { env_step, predicted: pred, reached: truth, value });
-        fitted_to = probe.estimator_pairs().map(|p| {
-            let mut v = vec![0.0; p.n];
-            let v = probe.forward_value(&p.states, &p.goals, &mut v).then_some(v);
-            (env_step, p, v)
-        });
+        if is_last {
+            fitted_to = probe.estimator_pairs().map(|p| {
+                let mut v = vec![0.0; p.n];
+                let v = probe.forward_value(&p.states, &p.goals, &mut v).then_some(v);
+                (env_step, p, v)
+            });
+        }
 
         let mut rng = stream(opts.seed, "diagnose/buffers");
         let drawn: Vec<(ProbeBuffer, rsa_core::BufferRows)> = [ProbeBuffer::Reset, ProbeBuffer::Forward]
@@ -245,7 +252,9 @@ pub fn diagnose_run(
         let sources =
             labelled.iter().zip(&psis).map(|(r, p)| score_psi(r, p, lambda3.map(|l| l.0))).collect();
         let psi = PsiReport { lambda3: lambda3.map(|l| l.0), lambda3_source: lambda3.map(|l| l.1), sources };
-        psi_text = psi_rows_csv(env_step, &labelled, &psis, spec.state_dim, spec.action_dim);
+        if is_last {
+            psi_text = psi_rows_csv(env_step, &labelled, &psis, spec.state_dim, spec.action_dim);
+        }
 
         let informative = match &panels {
             Some(p) => {

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use rsa_core::EstimatorPairs;
 
-use super::csv_text::{header, push_values};
+use super::csv_text::{end_row_with, header, push_values};
 
 /// The CSV text: a header `env_step,order,s0..s{n-1},g0..g{m-1},label,v`, then one row per pair,
 /// `order` 0 for the oldest, `v` the forward critic's value at that checkpoint (empty without one).
@@ -35,11 +35,8 @@ pub fn estimator_pairs_csv(
         let _ = write!(out, "{env_step},{k}");
         push_values(&mut out, &pairs.states[k * state_dim..(k + 1) * state_dim]);
         push_values(&mut out, &pairs.goals[k * goal_dim..(k + 1) * goal_dim]);
-        let _ = write!(out, ",{},", pairs.labels[k]);
-        if let Some(v) = values {
-            let _ = write!(out, "{}", v[k]);
-        }
-        out.push('\n');
+        let _ = write!(out, ",{}", pairs.labels[k]);
+        end_row_with(&mut out, values.map(|v| v[k]));
     }
     out
 }

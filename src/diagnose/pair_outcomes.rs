@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use super::csv_text::{header, push_values};
+use super::csv_text::{end_row_with, header, push_values};
 use super::reachability_truth::TruthPairs;
 
 /// The rows of one checkpoint.
@@ -38,11 +38,8 @@ pub fn pair_outcomes_csv(pairs: &TruthPairs, checkpoints: &[CheckpointPairs]) ->
         for k in 0..pairs.len() {
             let _ = write!(out, "{},{}", c.env_step, pairs.sets[k].name());
             push_values(&mut out, pairs.state(k).iter().chain(pairs.goal(k)));
-            let _ = write!(out, ",{},{},", c.predicted[k], u8::from(c.reached[k]));
-            if let Some(v) = &c.value {
-                let _ = write!(out, "{}", v[k]);
-            }
-            out.push('\n');
+            let _ = write!(out, ",{},{}", c.predicted[k], u8::from(c.reached[k]));
+            end_row_with(&mut out, c.value.as_ref().map(|v| v[k]));
         }
     }
     out
