@@ -13,6 +13,10 @@ pub(crate) struct Outbox {
     events: Vec<AgentEvent>,
     phase_ended: bool,
     request_reset: Option<String>,
+    /// Set and handed over within one env step (checkpoints fall between steps), so it is never
+    /// saved and older checkpoints keep their shape.
+    #[serde(skip)]
+    episode_reset: bool,
 }
 
 impl Outbox {
@@ -71,6 +75,12 @@ impl Outbox {
         self.phase_ended = true;
     }
 
+    /// Asks the trainer for a reset by the clock ([`crate::ResetCause::EpisodeEnd`]), not a
+    /// manual one.
+    pub(crate) fn end_episode(&mut self) {
+        self.episode_reset = true;
+    }
+
     /// Drops a pending reset request (a manual reset happened meanwhile).
     pub(crate) fn cancel_reset(&mut self) {
         self.request_reset = None;
@@ -81,7 +91,7 @@ impl Outbox {
         Feedback {
             phase_ended: std::mem::take(&mut self.phase_ended),
             request_reset: self.request_reset.take(),
-            episode_reset: false,
+            episode_reset: std::mem::take(&mut self.episode_reset),
             events: std::mem::take(&mut self.events),
             stats,
         }

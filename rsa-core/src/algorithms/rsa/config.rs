@@ -52,6 +52,12 @@ pub struct RsaConfig {
     /// addition: pairs `I` rates below `lambda1` are otherwise never tried, so `I` never learns
     /// that they have become reachable (docs/algorithm.md).
     pub goal_exploration: f32,
+    /// A control, not RSA (default: false): whenever a forward rollout ends (success,
+    /// `T_forward` or a `psi` abort), the env is reset to rho_0 by the clock, as the episodic
+    /// oracle's are (counted apart from manual resets), and the next rollout starts there with
+    /// no reset phase. Goals, `I`, `psi` and its aborts stay RSA's, so a run with it tells the
+    /// reset-free starts apart from the curriculum's goals when RSA learns less than the oracle.
+    pub episodic_resets: bool,
     /// Reward penalty of an aborted forward action and of reset actions judged irreversible
     /// (default: 5.0).
     pub penalty: f32,
@@ -123,6 +129,7 @@ impl Default for RsaConfig {
             task_goals_scored: 32,
             score_states: 64,
             goal_exploration: 0.0,
+            episodic_resets: false,
             penalty: 5.0,
             reset_penalty: None,
             sf_warmup: 2000,

@@ -214,7 +214,9 @@ impl Rsa {
         self.cur.t = 0;
         // An exploration iteration pursues its goal from where the agent stands: the reset
         // phase would otherwise carry it to where `I` rates the goal informative, near the goal.
-        self.cur.reset_len = if how == "explore" { 0 } else { self.draw_reset_len() };
+        // Under `episodic_resets` it starts from rho_0, where the clock put the agent.
+        self.cur.reset_len =
+            if how == "explore" || self.cfg.episodic_resets { 0 } else { self.draw_reset_len() };
         self.cur.out.goal_selected(self.cur.k, &self.cur.g_k, score, how);
     }
 
@@ -273,7 +275,13 @@ impl Agent for Rsa {
             if !self.abort_if_irreversible(obs, action)? {
                 return Ok(());
             }
-            self.begin_iteration(&obs.state);
+            if self.cfg.episodic_resets {
+                // The control: the clock resets the agent after this step; the next iteration
+                // begins there (`on_manual_reset`).
+                self.cur.out.end_episode();
+            } else {
+                self.begin_iteration(&obs.state);
+            }
         }
         // Line 7: a_t ~ pi_r(a | s_t, g_k).
         self.pi_r.act(&obs.state, &self.cur.g_k, ActMode::Explore, action);
@@ -292,15 +300,26 @@ impl Agent for Rsa {
         };
         // The rollout is over with this step (success, T_forward): the supervisor hears it now;
         // the next `act` ends it and begins the next iteration.
-        if self.cur.phase == Phase::Forward && self.forward_outcome(&step.next_obs.achieved_goal).is_some() {
+        if self.cur.phase == Phase::Forward
+            && let Some((outcome, reason)) = self.forward_outcome(&step.next_obs.achieved_goal)
+        {
             self.cur.out.phase_over();
+            if self.cfg.episodic_resets {
+                // The control: the rollout ends here, as the next `act` would end it, and the
+                // clock resets the agent; the next iteration begins after the reset.
+                self.end_forward(outcome, Some(&step.next_obs.achieved_goal), None);
+                self.switch(Phase::Reset, reason, &step.next_obs.state, true);
+                self.cur.out.end_episode();
+            }
         }
         stats.extend(&self.train_models()?);
         Ok(self.cur.out.feedback(stats))
     }
 
     fn on_manual_reset(&mut self, obs: &Observation, cause: &ResetCause) -> Result<(), Error> {
-        if *cause != ResetCause::Initial {
+        // A reset by the clock (the control `episodic_resets`) follows a rollout that already
+        // ended as usual; only a manual one cuts a stretch short.
+        if !matches!(cause, ResetCause::Initial | ResetCause::EpisodeEnd) {
             // The stretch that ended in this reset (the running forward rollout, or the last one
             // and the reset phase after it) ended where the supervisor had to step in: its
             // endpoint is never a goal, neither as a candidate of G nor as the failure endpoint.

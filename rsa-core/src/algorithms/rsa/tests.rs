@@ -476,3 +476,87 @@ fn goal_exploration_outside_zero_to_one_is_refused_naming_the_field() {
     let err = cfg.validate("algorithm").unwrap_err().to_string();
     assert!(err.contains("algorithm.goal_exploration") && err.contains("[0, 1]"), "{err}");
 }
+
+/// Drives `agent` as the trainer does, the clock's reset (`Feedback::episode_reset`) and the
+/// supervisor's both putting the agent at `start`. Returns the events, the resets by the clock,
+/// the manual ones and the env steps the reset policy acted.
+fn drive_with_clock(
+    agent: &mut Rsa,
+    env: &mut PointRoom,
+    start: [f32; 2],
+    steps: u64,
+) -> (Vec<AgentEvent>, u64, u64, u64) {
+    let (mut events, mut clock, mut manual, mut reset_steps) = (vec![], 0, 0, 0);
+    let mut unit = [0.0; 2];
+    for i in 0..steps {
+        let obs = env.observe();
+        agent.act(&obs, &mut unit).unwrap();
+        reset_steps += u64::from(agent.phase() == Phase::Reset);
+        env.step(&unit).unwrap();
+        let next = env.observe();
+        let fb =
+            agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
+        events.extend(fb.events);
+        let cause = if env.is_irreversible() {
+            manual += 1;
+            ResetCause::Irreversible
+        } else if fb.episode_reset {
+            clock += 1;
+            ResetCause::EpisodeEnd
+        } else {
+            continue;
+        };
+        env.set_state(&start).unwrap();
+        agent.on_manual_reset(&env.observe(), &cause).unwrap();
+    }
+    (events, clock, manual, reset_steps)
+}
+
+#[test]
+fn episodic_resets_start_every_rollout_where_the_clock_put_the_agent() {
+    // psi = 0 beyond x = 0.3: forward rollouts heading there are aborted.
+    let cfg = RsaConfig {
+        episodic_resets: true,
+        sf_warmup: 0,
+        lambda3: AbortThreshold::Absolute { value: 0.5 },
+        t_forward: 20,
+        ..RsaConfig::default()
+    };
+    let (mut agent, mut env) = rsa(cfg.clone(), 0.3, 0.3);
+    let start = [0.1, 0.1];
+    env.set_state(&start).unwrap();
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    let (events, clock, manual, reset_steps) = drive_with_clock(&mut agent, &mut env, start, 3000);
+    let (mut ended, mut aborts, mut starts) = (0, 0, 0);
+    for e in &events {
+        match e {
+            AgentEvent::PhaseSwitch { to: Phase::Reset, reason, .. } => {
+                ended += 1;
+                aborts += u64::from(reason == "abort");
+            }
+            AgentEvent::PhaseSwitch { to: Phase::Forward, reason, state, .. } => {
+                starts += 1;
+                assert_eq!(reason, "reset_len", "a forward phase began after a reset phase");
+                assert_eq!(state[..], start, "a forward phase began away from the clock's reset");
+            }
+            _ => {}
+        }
+    }
+    assert!(aborts > 5 && ended - aborts > 5, "{aborts} aborts of {ended} rollouts: the test says little");
+    // Every ended rollout was followed by one reset: the clock's, or a manual one that came first.
+    assert!(
+        clock + manual <= ended && clock + manual + 1 >= ended,
+        "{clock} + {manual} resets, {ended} rollouts"
+    );
+    assert!(starts + 1 >= ended, "{starts} forward phases, {ended} rollouts");
+    // The reset policy acts only the one step after each abort (the aborted action is never run).
+    assert!(reset_steps <= aborts, "{reset_steps} reset-policy steps, {aborts} aborts");
+
+    // Off (the default), the clock never asks.
+    let (mut agent, mut env) = rsa(RsaConfig { episodic_resets: false, ..cfg }, 0.3, 0.3);
+    env.set_state(&start).unwrap();
+    agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+    let (_, clock, _, reset_steps) = drive_with_clock(&mut agent, &mut env, start, 3000);
+    assert_eq!(clock, 0);
+    assert!(reset_steps > 100, "{reset_steps} reset-policy steps without the control");
+}
