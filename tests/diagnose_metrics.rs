@@ -1,6 +1,7 @@
 //! `rsa diagnose`'s AUC and Brier score against scikit-learn's `roc_auc_score` and
 //! `brier_score_loss` on tied, imbalanced data (skipped without python3, numpy and scikit-learn).
 
+use approx::assert_abs_diff_eq;
 use rsa::core::{stream, uniform};
 use rsa::diagnose::{brier_score, roc_auc};
 
@@ -40,6 +41,6 @@ fn auc_and_brier_match_scikit_learn() {
         String::from_utf8_lossy(&out.stdout).split_whitespace().map(|v| v.parse().unwrap()).collect();
     let (auc, brier) = (roc_auc(&p, &y).unwrap(), brier_score(&p, &y).unwrap());
     println!("AUC {auc} vs sklearn {}, Brier {brier} vs sklearn {}", reference[0], reference[1]);
-    assert!((auc - reference[0]).abs() < 1e-12, "AUC {auc} vs {}", reference[0]);
-    assert!((brier - reference[1]).abs() < 1e-12, "Brier {brier} vs {}", reference[1]);
+    assert_abs_diff_eq!(auc, reference[0], epsilon = 1e-12);
+    assert_abs_diff_eq!(brier, reference[1], epsilon = 1e-12);
 }

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use approx::assert_abs_diff_eq;
 use rsa::core::Env;
 use rsa::diagnose::{DiagnoseOptions, PairSet, PsiSource, diagnose_run, trap_label};
 use rsa::plugins::{Experiment, ExperimentConfig, Registry};
@@ -121,7 +122,7 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
         assert!(a.in_trap.expect("point maze labels states") <= a.within_reach.expect("maze geometry"));
         assert!(a.within_reach.unwrap_or(0) <= a.aborts);
         assert_eq!(a.reach_source, Some("speed_bound"));
-        assert!((a.reach.expect("reach") - 3.0 * 0.05 * std::f32::consts::SQRT_2).abs() < 1e-5);
+        assert_abs_diff_eq!(a.reach.expect("reach"), 3.0 * 0.05 * std::f32::consts::SQRT_2, epsilon = 1e-5);
         // Fig. 5/6: three informative sets over the 0.1 m grid, then the same over the pools the
         // agent chooses from (B_r's states, the candidate goals G).
         let inf = c.informative.as_ref().expect("maze task");
@@ -179,8 +180,8 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
         };
         let want_i = c.reachability.all.mean_predicted.expect("mean I");
         let want_reached = c.reachability.all.truth_success_rate.expect("success rate");
-        assert!((mean(8) - want_i).abs() < 1e-5, "mean I {} vs the report's {want_i}", mean(8));
-        assert!((mean(9) - want_reached).abs() < 1e-9, "reached {} vs the report's {want_reached}", mean(9));
+        assert_abs_diff_eq!(mean(8), want_i, epsilon = 1e-5);
+        assert_abs_diff_eq!(mean(9), want_reached, epsilon = 1e-9);
     }
     // The estimator's own pairs at the last checkpoint: oldest first, labels in [0, 1], the
     // hindsight pairs among them positive.

@@ -183,6 +183,7 @@ fn median(v: &mut [f64]) -> f64 {
 mod tests {
     use super::*;
     use crate::builtin::{PointRoomConfig, PointRoomFactory};
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn any_task_is_measured_through_env_and_without_a_bare_loop_reports_none() {
@@ -191,7 +192,7 @@ mod tests {
         let r = bench_env(&f, &opts).expect("bench");
         assert_eq!((r.steps, r.manual_resets), (500, 5), "a reset every 100 steps");
         assert!(r.env_steps_per_sec > 0.0 && r.reset_us > 0.0);
-        assert!((r.env_us_per_step * r.env_steps_per_sec - 1e6).abs() < 1e-3);
+        assert_abs_diff_eq!(r.env_us_per_step * r.env_steps_per_sec, 1e6, epsilon = 1e-3);
         assert_eq!((r.bare_steps_per_sec, r.peer, r.frame_skip), (None, None, None));
         let text = r.to_string();
         assert!(text.contains("manual resets") && !text.contains("bare"), "{text}");

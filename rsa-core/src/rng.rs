@@ -45,6 +45,7 @@ pub fn uniform(rng: &mut Rng, low: f32, high: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn normal_samples_have_the_standard_normal_moments_and_tails() {
@@ -55,13 +56,13 @@ mod tests {
         let var = z.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n as f64;
         let kurt = z.iter().map(|v| (v - mean).powi(4)).sum::<f64>() / n as f64 / (var * var);
         // Standard errors at n = 200k: mean 0.0022, variance 0.0032, kurtosis 0.011.
-        assert!(
-            mean.abs() < 0.01 && (var - 1.0).abs() < 0.015 && (kurt - 3.0).abs() < 0.06,
-            "{mean} {var} {kurt}"
-        );
+        assert_abs_diff_eq!(mean, 0.0, epsilon = 0.01);
+        assert_abs_diff_eq!(var, 1.0, epsilon = 0.015);
+        assert_abs_diff_eq!(kurt, 3.0, epsilon = 0.06);
         // P(|z| > 2) = 4.55 % and P(|z| > 3) = 0.27 % for N(0, 1).
         let beyond = |t: f64| z.iter().filter(|v| v.abs() > t).count() as f64 / n as f64;
-        assert!((beyond(2.0) - 0.0455).abs() < 0.002 && (beyond(3.0) - 0.0027).abs() < 0.0004);
+        assert_abs_diff_eq!(beyond(2.0), 0.0455, epsilon = 0.002);
+        assert_abs_diff_eq!(beyond(3.0), 0.0027, epsilon = 0.0004);
         // The stream is the seed's: the same seed and name give the same samples.
         let mut again = stream(7, "normal");
         assert!(z[..100].iter().all(|&v| v == f64::from(normal(&mut again))));

@@ -1,5 +1,6 @@
 //! HER "future" relabelling draws goals from the same rollout's future and recomputes rewards.
 
+use approx::assert_abs_diff_eq;
 use rsa_core::{
     GoalReward, Relabel, ReplayBuffer, SuccessCriterion, Transition, TransitionBatch, TransitionDims, stream,
 };
@@ -55,7 +56,7 @@ fn future_goals_come_from_the_same_rollout_future() {
         assert_eq!(batch.dones[i], if expect == 0.0 { 1.0 } else { 0.0 });
     }
     let frac = relabelled as f64 / batch.n as f64;
-    assert!((frac - 0.8).abs() < 0.04, "relabelled fraction {frac}, want k/(k+1) = 0.8");
+    assert_abs_diff_eq!(frac, 0.8, epsilon = 0.04); // k / (k + 1)
     // Some relabelled goals are the transition's own achieved goal: reward 0 must occur.
     assert!(batch.rewards.contains(&0.0));
 }

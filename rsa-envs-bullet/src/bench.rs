@@ -64,6 +64,7 @@ mod tests {
         AntConfig, AntFactory, HandManipulateConfig, HandManipulateFactory, HandReachConfig,
         HandReachFactory, PointMazeConfig, PointMazeFactory,
     };
+    use approx::assert_abs_diff_eq;
     use rsa_core::{EnvBenchOptions, bench_env};
 
     fn opts(steps: u64) -> EnvBenchOptions {
@@ -78,8 +79,8 @@ mod tests {
         assert_eq!((r.steps, r.frame_skip, r.task.as_str()), (2000, Some(1), "point-imaze-trap"));
         let (bare, over) = (r.bare_us_per_step.expect("bare"), r.overhead_pct.expect("overhead"));
         assert!(r.env_steps_per_sec > 0.0 && bare > 0.0 && r.reset_us > 0.0);
-        assert!((r.env_us_per_step * r.env_steps_per_sec - 1e6).abs() < 1.0);
-        assert!((over - 100.0 * (r.env_us_per_step / bare - 1.0)).abs() < 1e-6);
+        assert_abs_diff_eq!(r.env_us_per_step * r.env_steps_per_sec, 1e6, epsilon = 1.0);
+        assert_abs_diff_eq!(over, 100.0 * (r.env_us_per_step / bare - 1.0), epsilon = 1e-6);
         let text = r.to_string();
         assert!(
             text.contains("point-imaze-trap") && text.contains("bare") && text.contains("Bullet"),
@@ -95,7 +96,7 @@ mod tests {
         assert_eq!((r.frame_skip, r.peer), (Some(5), Some(GR_ANT_MAZE)));
         assert!(r.env_steps_per_sec > 0.0 && r.bare_steps_per_sec.is_some_and(|b| b > 0.0));
         let vs = r.vs_peer_env.expect("vs peer");
-        assert!((vs * GR_ANT_MAZE.env_steps_per_sec - r.env_steps_per_sec).abs() < 1e-6);
+        assert_abs_diff_eq!(vs * GR_ANT_MAZE.env_steps_per_sec, r.env_steps_per_sec, epsilon = 1e-6);
     }
 
     #[test]

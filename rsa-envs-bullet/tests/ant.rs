@@ -1,5 +1,6 @@
 //! The ant tasks: physics behaviour of the Bullet multibody ant (ENV_SPECS, issue #8).
 
+use approx::assert_abs_diff_eq;
 use rand::RngExt;
 use rsa_core::trainer::{Supervisor, SupervisorConfig, is_irreversible_cause};
 use rsa_core::{Env, EnvEvent, EnvFactory, ResetCause, stream};
@@ -34,7 +35,7 @@ fn a_passive_ant_settles_upright_on_its_feet() {
     eprintln!("passive torso height {z}");
     // Ankles rest at their 30 degree limit: the torso stands shin * sin 30 + capsule radius high.
     let expected = 0.4 * std::f32::consts::SQRT_2 * 0.5 + 0.08;
-    assert!((z - expected).abs() < 0.01, "torso height {z}, expected {expected}");
+    assert_abs_diff_eq!(z, expected, epsilon = 0.01);
     assert!(env.up_z() > 0.999, "upright: up_z = {}", env.up_z());
     for foot in env.feet().expect("feet") {
         assert!((foot[2] - 0.08).abs() < 0.01, "every foot rests on the floor: {foot:?}");

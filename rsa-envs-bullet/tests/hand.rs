@@ -1,6 +1,7 @@
 //! Physics behaviour of the hand tasks: forward kinematics, PD motors, reachable goals, the cube
 //! resting on and dropping off the palm, determinism and blow-up handling.
 
+use approx::assert_abs_diff_eq;
 use rsa_core::{Env, EnvError, EnvFactory};
 use rsa_envs_bullet::{
     Frame, GR_WORLD_MEETING_OFFSET, HandDrive, HandManipulate, HandManipulateConfig, HandManipulateFactory,
@@ -122,7 +123,7 @@ fn the_cube_rests_on_the_idle_palm_for_1000_steps() {
     let moved = l2(&p, &p0);
     assert!(moved < 0.005, "the cube crept {moved} m");
     assert!(r.angle_to(r0) < 0.05, "the cube turned {} rad", r.angle_to(r0));
-    assert!((p[2] - env.palm_face_z() - 0.025).abs() < 0.002, "resting on the palm: z {}", p[2]);
+    assert_abs_diff_eq!(p[2] - env.palm_face_z(), 0.025, epsilon = 0.002); // resting on the palm
     // From rho_0 too (noisy pose, shifted and turned cube).
     let mut rng = rsa_core::stream(4, "rest");
     for _ in 0..5 {
@@ -156,8 +157,8 @@ fn a_soft_cube_contact_sinks_by_its_weight_over_the_stiffness_and_stays_in_the_h
     };
     let (rigid, soft, stiffer) = (sink(0.0, 0.0), sink(200.0, 10.0), sink(2000.0, 30.0));
     let expected = 0.1 * 9.81 / (4.0 * 200.0);
-    assert!(rigid.abs() < 0.001, "rigid contact sinks {rigid} m");
-    assert!((soft - expected).abs() < 0.3 * expected, "soft contact sinks {soft} m, m g / 4k = {expected}");
+    assert_abs_diff_eq!(rigid, 0.0, epsilon = 0.001);
+    assert_abs_diff_eq!(soft, expected, epsilon = 0.3 * expected);
     assert!(stiffer > rigid && stiffer < 0.3 * soft, "k 2000 sinks {stiffer} m against {soft} at k 200");
     // Half a soft contact is an error naming both fields.
     let bad = HandManipulateConfig { cube_contact_stiffness: 200.0, ..HandManipulateConfig::default() };

@@ -1,5 +1,6 @@
 //! The multibody layer against physics and kinematics computed by hand.
 
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use rsa_envs_bullet::{
     Actuation, Axis, BodyDesc, BodyPose, BoxDesc, IDENTITY_ROT, Joint, Link, LinkDesc, Mass, MediumDrag,
     MultiBodyDesc, MultiBodyState, Real, ShapeDesc, SphereDesc, World,
@@ -45,7 +46,7 @@ fn a_pendulum_swings_with_the_analytic_small_angle_period() {
     }
     let measured = (crossings[4] - crossings[0]) / 4.0;
     let analytic = 2.0 * std::f64::consts::PI as Real * ((i_c + m * l * l) / (m * G * l)).sqrt();
-    assert!((measured / analytic - 1.0).abs() < 0.005, "period {measured} s vs analytic {analytic} s");
+    assert_relative_eq!(measured, analytic, max_relative = 0.005);
 }
 
 #[test]
@@ -60,8 +61,8 @@ fn a_pd_motor_reaches_its_target_against_gravity() {
         for _ in 0..400 {
             w.step_multibody(mb, None, 0.005, 1, &mut s).expect("step");
         }
-        assert!((s.q()[0] - target).abs() < 0.01, "q = {} for target {target}", s.q()[0]);
-        assert!(s.qdot()[0].abs() < 0.01, "settled, qdot = {}", s.qdot()[0]);
+        assert_abs_diff_eq!(s.q()[0], target, epsilon = 0.01);
+        assert_abs_diff_eq!(s.qdot()[0], 0.0, epsilon = 0.01); // settled
     }
     // A motor too weak to hold the arm horizontal sags: the torque bound is physical.
     // (Joint damping lets the saturated swing settle; it adds no torque at rest.)
@@ -76,7 +77,7 @@ fn a_pd_motor_reaches_its_target_against_gravity() {
     }
     // m g l sin(q) = 1 N m at equilibrium: q = asin(1 / 4.905).
     let expected = (1.0 / (G * 0.5)).asin();
-    assert!((s.q()[0] - expected).abs() < 0.01, "weak motor holds q = {} (expected {expected})", s.q()[0]);
+    assert_abs_diff_eq!(s.q()[0], expected, epsilon = 0.01);
 }
 
 #[test]
@@ -228,9 +229,9 @@ fn state_set_get_round_trips_bit_exactly() {
         w.step_multibody(mb, Some(&torques(k)), 0.01, 1, &mut out).expect("step");
     }
     let rest = w.body_pose(cube).expect("box pose");
-    assert!((rest.pos[2] - 0.025).abs() < 0.005, "the cube rests on the floor: {:?}", rest.pos);
+    assert_abs_diff_eq!(rest.pos[2], 0.025, epsilon = 0.005); // the cube rests on the floor
     let ball = w.body_state(ball).expect("sphere state");
-    assert!((ball.pos[2] - 0.1).abs() < 0.005, "the sphere rests on the floor: {:?}", ball.pos);
+    assert_abs_diff_eq!(ball.pos[2], 0.1, epsilon = 0.005); // the sphere rests on the floor
 }
 
 #[test]
@@ -299,7 +300,8 @@ fn an_explicit_pd_joint_settles_at_the_static_offset_and_its_soft_limit_holds() 
     let q = s.q()[0];
     // Gravity pulls the pendulum back towards q = 0 (it hangs along -z; q rotates it about y).
     let residual = kp * (0.3 - q) - 1.0 * G * 0.5 * q.sin();
-    assert!(residual.abs() < 1e-2 && s.qdot()[0].abs() < 1e-3, "q {q}: residual torque {residual}");
+    assert_abs_diff_eq!(residual, 0.0, epsilon = 1e-2);
+    assert_abs_diff_eq!(s.qdot()[0], 0.0, epsilon = 1e-3);
     // A target beyond the upper limit: the soft limit stops the joint just past 0.5.
     w.set_joint_targets(mb, &[1.4]).expect("target");
     let mut peak: Real = 0.0;
@@ -319,7 +321,7 @@ fn an_explicit_pd_joint_settles_at_the_static_offset_and_its_soft_limit_holds() 
     for _ in 0..4000 {
         w.step_multibody(mb, None, 0.001, 1, &mut s).expect("step");
     }
-    assert!(s.q()[0].abs() < 0.05, "a 0.1 N m actuator lifted it to {}", s.q()[0]);
+    assert_abs_diff_eq!(s.q()[0], 0.0, epsilon = 0.05);
 }
 
 #[test]
@@ -351,8 +353,8 @@ fn a_body_falling_through_a_medium_reaches_the_terminal_speed_g_over_c() {
     }
     let (v_in, v_out) = (s_in.base_lin_vel()[2], s_out.base_lin_vel()[2]);
     // 2 s = 10 time constants: the speed is g / c to within e^-10.
-    assert!((v_in / (-G / c) - 1.0).abs() < 0.01, "inside: {v_in} m/s vs terminal {}", -G / c);
-    assert!((v_out / (-G * 2.0) - 1.0).abs() < 0.01, "outside falls freely: {v_out} m/s vs {}", -G * 2.0);
+    assert_relative_eq!(v_in, -G / c, max_relative = 0.01); // inside
+    assert_relative_eq!(v_out, -G * 2.0, max_relative = 0.01); // outside falls freely
 }
 
 #[test]

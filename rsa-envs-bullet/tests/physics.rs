@@ -1,5 +1,6 @@
 //! Tests that exercise the Bullet physics of the point maze: walls, free motion, pits, reachability.
 
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use rsa_core::{Env, EnvError, Rng, stream, uniform};
 use rsa_envs_bullet::{Cell, MazeLayout, PointMaze, PointMazeConfig, PointMazeFactory};
 use std::collections::VecDeque;
@@ -62,7 +63,7 @@ fn walls_hold_under_full_force_from_every_cell() {
             }
         }
         // It did press against walls: the closest approach is about the radius.
-        assert!((closest - r).abs() < 0.01, "closest approach {closest}");
+        assert_abs_diff_eq!(closest, r, epsilon = 0.01);
         eprintln!(
             "speed bound {}: deepest penetration into a wall {:.4} m",
             f.config().speed_bound,
@@ -84,18 +85,18 @@ fn free_motion_follows_the_applied_force() {
     }
     let o = env.observe();
     let n = 20.0;
-    assert!((o.state[2] - a * n * dt).abs() < 0.01 * a * n * dt, "vx {} expected {}", o.state[2], a * n * dt);
+    assert_relative_eq!(o.state[2], a * n * dt, max_relative = 0.01);
     let x_expected = 0.3 + a * dt * dt * n * (n + 1.0) / 2.0;
-    assert!((o.state[0] - x_expected).abs() < 5e-3, "x {} expected {x_expected}", o.state[0]);
+    assert_abs_diff_eq!(o.state[0], x_expected, epsilon = 5e-3);
     assert!(o.state[1].abs() - 0.5 < 1e-4 && o.state[3].abs() < 1e-4, "no sideways drift: {:?}", o.state);
-    assert!((env.height() - r).abs() < 5e-3, "slides on the floor, height {}", env.height());
+    assert_abs_diff_eq!(env.height(), r, epsilon = 5e-3); // slides on the floor
     // Keep pushing (diagonally, along the bottom corridor is too short): the speed bound holds.
     env.set_state(&[0.3, 0.5, 0.0, 0.0]).expect("start");
     for _ in 0..60 {
         env.step(&[1.0, 0.0]).expect("step");
         assert!(env.observe().state[2] <= cfg.speed_bound + 1e-6);
     }
-    assert!((env.observe().state[2] - cfg.speed_bound).abs() < 1e-3, "clipped at the bound");
+    assert_abs_diff_eq!(env.observe().state[2], cfg.speed_bound, epsilon = 1e-3); // clipped at the bound
 
     // With drag c the speed tends to F / (m c) below the bound.
     let cfg =
@@ -107,13 +108,13 @@ fn free_motion_follows_the_applied_force() {
         env.step(&[1.0, 0.0]).expect("step");
     }
     let vx = env.observe().state[2];
-    assert!((vx - terminal).abs() < 0.02 * terminal, "terminal speed {vx}, expected {terminal}");
+    assert_relative_eq!(vx, terminal, max_relative = 0.02);
     // Half force, opposite direction: decelerates and reverses.
     for _ in 0..200 {
         env.step(&[-0.5, 0.0]).expect("step");
     }
     let vx = env.observe().state[2];
-    assert!((vx + 0.5 * terminal).abs() < 0.03 * terminal, "reversed speed {vx}");
+    assert_abs_diff_eq!(vx, -0.5 * terminal, epsilon = 0.03 * terminal);
 }
 
 /// Mean displacement per env step of `m(s)` under uniform random actions, `steps` steps from

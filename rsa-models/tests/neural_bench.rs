@@ -4,6 +4,7 @@
 
 /// Named `neural` so that `cargo test -p rsa-models neural` selects these tests.
 mod neural {
+    use approx::assert_abs_diff_eq;
     use rsa_models::neural::bench::{LearnerBenchConfig, bench_sac};
 
     #[test]
@@ -31,6 +32,6 @@ mod neural {
         let r = bench_sac(cfg).expect("bench");
         assert_eq!(r.updates, 3);
         assert!(r.updates_per_sec > 0.0 && r.flops_per_update > 0.0 && r.peak_matmul_gflops > 0.0);
-        assert!((r.share_of_peak - r.achieved_gflops / r.peak_matmul_gflops).abs() < 1e-9);
+        assert_abs_diff_eq!(r.share_of_peak, r.achieved_gflops / r.peak_matmul_gflops, epsilon = 1e-9);
     }
 }

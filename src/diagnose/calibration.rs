@@ -65,13 +65,14 @@ pub fn reliability(p: &[f64], outcome: &[bool], bins: usize) -> Vec<ReliabilityB
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn brier_of_known_predictions() {
         assert_eq!(brier_score(&[1.0, 0.0], &[true, false]), Some(0.0));
         assert_eq!(brier_score(&[0.0, 1.0], &[true, false]), Some(1.0));
         let b = brier_score(&[0.8, 0.3, 0.5], &[true, false, true]).expect("brier");
-        assert!((b - (0.04 + 0.09 + 0.25) / 3.0).abs() < 1e-12, "{b}");
+        assert_abs_diff_eq!(b, (0.04 + 0.09 + 0.25) / 3.0, epsilon = 1e-12);
         assert_eq!(brier_score(&[], &[]), None);
     }
 
@@ -87,6 +88,7 @@ mod tests {
         assert_eq!(bins[9].n, 3, "0.95, 1 and the clamped 1.2");
         assert_eq!(bins[5].mean_predicted, None);
         assert_eq!(bins.iter().map(|b| b.n).sum::<usize>(), p.len());
-        assert!((bins[9].lo - 0.9).abs() < 1e-12 && bins[9].hi == 1.0);
+        assert_abs_diff_eq!(bins[9].lo, 0.9, epsilon = 1e-12);
+        assert_eq!(bins[9].hi, 1.0);
     }
 }

@@ -235,6 +235,7 @@ pub fn score_psi(rows: &LabelledRows, psi: &[f32], lambda3: Option<f32>) -> PsiS
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     fn rows(trap: Vec<bool>) -> LabelledRows {
         let n = trap.len();
@@ -273,8 +274,8 @@ mod tests {
                 };
             }
         }
-        assert!((auc - wins / 100.0).abs() < 1e-12, "{auc} vs {}", wins / 100.0);
-        assert!((s.psi_mean_trap.expect("mean") - 0.55).abs() < 1e-6);
+        assert_abs_diff_eq!(auc, wins / 100.0, epsilon = 1e-12);
+        assert_abs_diff_eq!(s.psi_mean_trap.expect("mean"), 0.55, epsilon = 1e-6);
         assert_eq!(score_psi(&r, &psi, None).rule, None, "no rule without lambda3");
     }
 

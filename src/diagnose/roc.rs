@@ -67,6 +67,7 @@ impl RuleRates {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn auc_of_perfect_reversed_and_uninformative_scores() {
@@ -82,7 +83,7 @@ mod tests {
     fn auc_counts_ties_half_as_mann_whitney() {
         // Pairs (pos, neg): (0.4 vs 0.1) win, (0.4 vs 0.4) tie, (0.8 vs both) win: 3.5 / 4.
         let auc = roc_auc(&[0.1, 0.4, 0.4, 0.8], &[false, false, true, true]).expect("auc");
-        assert!((auc - 0.875).abs() < 1e-12, "{auc}");
+        assert_abs_diff_eq!(auc, 0.875, epsilon = 1e-12);
         // By brute force on a bigger tied set.
         let s: Vec<f64> = (0..40).map(|i| f64::from((i * 7 % 5) as u8)).collect();
         let y: Vec<bool> = (0..40).map(|i| i % 3 == 0).collect();
@@ -102,7 +103,7 @@ mod tests {
                 }
             }
         }
-        assert!((roc_auc(&s, &y).expect("auc") - wins / pairs).abs() < 1e-12);
+        assert_abs_diff_eq!(roc_auc(&s, &y).expect("auc"), wins / pairs, epsilon = 1e-12);
     }
 
     #[test]

@@ -70,13 +70,14 @@ impl Rect {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn distance_is_zero_inside_and_euclidean_outside() {
         let r = Rect::new(1.0, 1.0, 2.0, 2.0);
         assert_eq!(r.distance_to(1.5, 1.5), 0.0);
-        assert!((r.distance_to(0.5, 1.5) - 0.5).abs() < 1e-6);
-        assert!((r.distance_to(3.0, 3.0) - std::f32::consts::SQRT_2).abs() < 1e-6);
+        assert_abs_diff_eq!(r.distance_to(0.5, 1.5), 0.5, epsilon = 1e-6);
+        assert_abs_diff_eq!(r.distance_to(3.0, 3.0), std::f32::consts::SQRT_2, epsilon = 1e-6);
         assert!(r.contains(2.0, 2.0) && !r.contains_half_open(2.0, 1.5) && r.contains_half_open(1.0, 1.0));
         assert!(!Rect::new(1.0, 0.0, 0.0, 1.0).is_valid() && !Rect::new(f32::NAN, 0.0, 1.0, 1.0).is_valid());
     }

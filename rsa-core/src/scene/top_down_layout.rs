@@ -199,6 +199,7 @@ impl TopDownLayout {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     /// A 3 x 3 cell room of 1 m cells whose ring is wall: the interior is the middle cell.
     fn room() -> TopDownLayout {
@@ -220,9 +221,12 @@ mod tests {
         let g = room();
         assert_eq!(g.clear_of_walls([0.5, 0.5]), [0.5, 0.5], "clear already");
         let [x, y] = g.clear_of_walls([0.05, 0.5]);
-        assert!((x - 0.101).abs() < 1e-5 && y == 0.5, "({x}, {y})");
+        assert_abs_diff_eq!(x, 0.101, epsilon = 1e-5);
+        assert_eq!(y, 0.5);
         let [x, y] = g.clear_of_walls([0.95, 0.95]);
-        assert!((x - 0.899).abs() < 1e-5 && (y - 0.899).abs() < 1e-5, "corner: ({x}, {y})");
+        // The corner.
+        assert_abs_diff_eq!(x, 0.899, epsilon = 1e-5);
+        assert_abs_diff_eq!(y, 0.899, epsilon = 1e-5);
         let no_radius = TopDownLayout { agent_radius: None, ..g };
         assert_eq!(no_radius.clear_of_walls([0.05, 0.5]), [0.05, 0.5]);
     }
@@ -232,7 +236,7 @@ mod tests {
         let g = room().with_pits(vec![Rect::new(0.4, 0.4, 0.6, 0.6)]).with_xy([2, 0]);
         assert!(g.is_floor(0.5, 0.5) && !g.is_floor(1.0, 0.5) && !g.is_floor(-0.5, 0.5));
         assert_eq!(g.distance_to_pit(0.5, 0.5), Some(0.0));
-        assert!((g.distance_to_pit(0.0, 0.5).expect("pit") - 0.4).abs() < 1e-6);
+        assert_abs_diff_eq!(g.distance_to_pit(0.0, 0.5).expect("pit"), 0.4, epsilon = 1e-6);
         assert_eq!(g.xy_of(&[1.0, 2.0, 3.0]), Some([3.0, 1.0]));
         assert_eq!(g.xy_of(&[1.0, 2.0]), None);
         assert!(g.validate().is_ok());

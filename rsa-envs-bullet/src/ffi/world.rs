@@ -365,6 +365,7 @@ impl Drop for World {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     fn floor_world() -> (World, BodyId) {
         let mut w = World::new([0.0, 0.0, -9.81]).expect("world");
@@ -388,8 +389,8 @@ mod tests {
         assert_eq!(w.body_count(), 2);
         w.step(0.01, 200).expect("step");
         let st = w.body_state(s).expect("state");
-        assert!((st.pos[2] - 0.1).abs() < 0.01, "rests at z = radius, got {}", st.pos[2]);
-        assert!(st.vel[2].abs() < 0.05);
+        assert_abs_diff_eq!(st.pos[2], 0.1, epsilon = 0.01); // rests at z = radius
+        assert_abs_diff_eq!(st.vel[2], 0.0, epsilon = 0.05);
     }
 
     #[test]

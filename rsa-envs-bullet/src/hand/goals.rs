@@ -74,6 +74,7 @@ pub fn cube_goal(
 mod tests {
     use super::*;
     use crate::hand::HandConfig;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn random_configurations_respect_ranges_and_couplings() {
@@ -96,17 +97,19 @@ mod tests {
         let mut mean_w = 0.0;
         for _ in 0..2000 {
             let q = random_rotation(&mut rng);
-            assert!((q.0.iter().map(|v| v * v).sum::<f64>() - 1.0).abs() < 1e-12);
+            assert_abs_diff_eq!(q.0.iter().map(|v| v * v).sum::<f64>(), 1.0, epsilon = 1e-12);
             mean_w += q.0[0].abs() / 2000.0;
             let g = cube_goal(GoalMode::RotateZ, rest, Quat::IDENTITY, &range, &mut rng);
             assert_eq!(&g[..3], &[0.1f32, 0.2, 0.3]);
-            assert!(g[4].abs() < 1e-6 && g[5].abs() < 1e-6, "only about z: {g:?}");
+            // Only about z.
+            assert_abs_diff_eq!(g[4], 0.0, epsilon = 1e-6);
+            assert_abs_diff_eq!(g[5], 0.0, epsilon = 1e-6);
             let g = cube_goal(GoalMode::Full, rest, Quat::IDENTITY, &range, &mut rng);
             assert!(
                 (g[2] - 0.3) >= -1e-6 && (g[2] - 0.3) <= 0.02 + 1e-6 && (g[0] - 0.1).abs() <= 0.01 + 1e-6
             );
         }
         // E|w| of a uniform rotation is 4 / (3 pi) = 0.424; a biased sampler drifts from it.
-        assert!((mean_w - 4.0 / (3.0 * std::f64::consts::PI)).abs() < 0.02, "{mean_w}");
+        assert_abs_diff_eq!(mean_w, 4.0 / (3.0 * std::f64::consts::PI), epsilon = 0.02);
     }
 }

@@ -285,6 +285,7 @@ impl HandModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn the_hand_has_gr_counts_and_tree_order() {
@@ -310,13 +311,12 @@ mod tests {
             assert!((tj - j.range[1]).abs() < 1e-12, "{}: {tj}", j.name);
         }
         m.targets(&[-1.0; HAND_ACTUATORS], &mut t);
-        assert!((t[0] - -0.489).abs() < 1e-12 && t[5] == 0.0);
+        assert_abs_diff_eq!(t[0], -0.489, epsilon = 1e-12);
+        assert_eq!(t[5], 0.0);
         let a: Vec<f32> = (0..HAND_ACTUATORS).map(|i| (i as f32 / 10.0) - 1.0).collect();
         m.targets(&a, &mut t);
         let back = m.action_for(&t);
-        for (x, y) in a.iter().zip(&back) {
-            assert!((x - y).abs() < 1e-6, "{a:?} -> {back:?}");
-        }
+        assert_abs_diff_eq!(a.as_slice(), back.as_slice(), epsilon = 1e-6);
         assert_eq!(t[5], t[4], "FFJ0 follows FFJ1");
     }
 }

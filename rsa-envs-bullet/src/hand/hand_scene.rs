@@ -30,6 +30,7 @@ pub fn hand_scene(model: &HandModel, base: Frame, q: &[f64]) -> Scene3d {
 mod tests {
     use super::*;
     use crate::hand::{HAND_JOINTS, HandConfig, Quat};
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn the_scene_has_every_segment_the_palm_and_five_tips() {
@@ -38,7 +39,8 @@ mod tests {
         assert_eq!((s.segments.len(), s.sites.len()), (15, 5));
         let palm = s.base.expect("palm");
         let top = palm.corners.iter().map(|c| c[2]).fold(f64::MIN, f64::max);
-        assert!((top - (0.034 + 0.084)).abs() < 1e-6, "{top}");
-        assert!((s.segments[2].b[2] - s.sites[0][2]).abs() < 1e-12, "the index distal ends at its tip");
+        assert_abs_diff_eq!(top, 0.034 + 0.084, epsilon = 1e-6);
+        // The index distal ends at its tip.
+        assert_abs_diff_eq!(s.segments[2].b[2], s.sites[0][2], epsilon = 1e-12);
     }
 }

@@ -54,6 +54,7 @@ mod tests {
     use super::*;
     use crate::hand::HandConfig;
     use crate::hand::rotation::{norm, sub};
+    use approx::assert_abs_diff_eq;
 
     fn base() -> Frame {
         Frame { pos: [0.0; 3], rot: Quat::IDENTITY }
@@ -72,7 +73,8 @@ mod tests {
         let b = fingertips(&m, base(), &bent);
         assert!(norm(sub([b[0], b[1], b[2]], [0.033, -0.096, 0.129])) < 1e-6, "{b:?}");
         // The thumb leaves the palm on +x at 45 degrees.
-        assert!(t[12] > 0.034 + 0.05 && (t[12] - 0.034 - (t[14] - 0.034 - 0.029)).abs() < 1e-3, "{t:?}");
+        assert!(t[12] > 0.034 + 0.05, "{t:?}");
+        assert_abs_diff_eq!(t[12] - 0.034, t[14] - 0.034 - 0.029, epsilon = 1e-3);
     }
 
     #[test]

@@ -101,6 +101,7 @@ pub fn norm(a: Vec3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn rotations_compose_and_invert() {
@@ -110,6 +111,6 @@ mod tests {
         let qx = Quat::from_axis_angle([1.0, 0.0, 0.0], 0.3);
         let back = qx.conj().rotate(qx.compose(qz).rotate([0.2, -0.5, 0.7]));
         assert!(norm(sub(back, qz.rotate([0.2, -0.5, 0.7]))) < 1e-12);
-        assert!((qz.angle_to(Quat::IDENTITY) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_abs_diff_eq!(qz.angle_to(Quat::IDENTITY), std::f64::consts::FRAC_PI_2, epsilon = 1e-12);
     }
 }

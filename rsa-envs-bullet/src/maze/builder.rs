@@ -124,6 +124,7 @@ pub(crate) fn floor_slabs(bounds: Rect, holes: &[Rect]) -> Vec<Rect> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn floor_without_holes_is_one_slab() {
@@ -137,7 +138,7 @@ mod tests {
         let holes = [Rect::new(4.2, 0.2, 4.8, 0.8), Rect::new(0.2, 2.2, 0.8, 2.8)];
         let slabs = floor_slabs(b, &holes);
         let area: f32 = slabs.iter().map(|r| r.width() * r.height()).sum();
-        assert!((area - (35.0 - 2.0 * 0.36)).abs() < 1e-4, "area {area}");
+        assert_abs_diff_eq!(area, 35.0 - 2.0 * 0.36, epsilon = 1e-4);
         for s in &slabs {
             for h in &holes {
                 let overlap_x = s.x0.max(h.x0) < s.x1.min(h.x1);

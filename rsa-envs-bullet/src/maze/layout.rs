@@ -205,6 +205,7 @@ fn merge_runs(layout: &MazeLayout, pick: impl Fn(Cell) -> bool) -> Vec<Rect> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     fn imaze_trap() -> MazeLayout {
         let map = MazeMap::parse(&["1111111", "1t00001", "1110111", "10000t1", "1111111"]).expect("map");
@@ -229,11 +230,13 @@ mod tests {
         let l = imaze_trap();
         assert_eq!(l.trap_cells(), &[(1, 1), (3, 5)]);
         let p = l.pits()[1];
-        assert!((p.x0 - 4.2).abs() < 1e-6 && (p.x1 - 4.8).abs() < 1e-6 && (p.y0 - 0.2).abs() < 1e-6);
+        assert_abs_diff_eq!(p.x0, 4.2, epsilon = 1e-6);
+        assert_abs_diff_eq!(p.x1, 4.8, epsilon = 1e-6);
+        assert_abs_diff_eq!(p.y0, 0.2, epsilon = 1e-6);
         assert!(l.over_pit(4.5, 0.5) && l.over_pit(0.5, 2.5) && !l.over_pit(4.9, 0.5));
         // 35 cells, 11 of them free or trap: 24 wall cells in at most 8 rectangles, none overlapping.
         let area: f32 = l.walls().iter().map(|w| w.width() * w.height()).sum();
-        assert!((area - 24.0).abs() < 1e-4, "wall area {area}");
+        assert_abs_diff_eq!(area, 24.0, epsilon = 1e-4);
         assert!(l.walls().len() <= 8, "{:?}", l.walls());
     }
 

@@ -75,6 +75,7 @@ impl InputNorm {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
 
     #[test]
     fn batches_give_the_moments_of_all_rows_and_normalise_to_zero_mean_unit_std() {
@@ -104,7 +105,7 @@ mod tests {
         norm.apply(&mut x);
         assert_eq!(x[0], 5.0, "clipped");
         // The constant coordinate (std 0) is divided by the floor 0.01: 0.004 / 0.01.
-        assert!((x[1] - 0.4).abs() < 1e-4, "{}", x[1]);
+        assert_abs_diff_eq!(x[1], 0.4, epsilon = 1e-4);
         let mut fresh = [3.0, 4.0];
         InputNorm::new(2, 5.0).apply(&mut fresh);
         assert_eq!(fresh, [3.0, 4.0], "identity before any row");
