@@ -58,13 +58,15 @@ impl Rsa {
     }
 
     /// Eq. 1 score of every goal in `scratch.candidates`: the mean over up to `score_states`
-    /// states of `B_r` (the current state while `B_r` is empty) of `I(s, g)`.
+    /// states of `B_r` (the current state while `B_r` is empty, and always under
+    /// `episodic_resets`) of `I(s, g)`.
     pub(super) fn score_goals(&mut self, state: &[f32]) -> Vec<f32> {
         let sd = self.task.spec.state_dim;
         let gd = self.task.spec.goal_dim;
         let b_r = self.pi_r.buffer();
         let states = &mut self.scratch.score_states;
-        if b_r.is_empty() {
+        // Under the control `episodic_resets` every rollout starts where the agent stands (rho_0).
+        if b_r.is_empty() || self.cfg.episodic_resets {
             states.clear();
             states.extend_from_slice(state);
         } else {

@@ -551,6 +551,18 @@ fn episodic_resets_start_every_rollout_where_the_clock_put_the_agent() {
     assert!(starts + 1 >= ended, "{starts} forward phases, {ended} rollouts");
     // The reset policy acts only the one step after each abort (the aborted action is never run).
     assert!(reset_steps <= aborts, "{reset_steps} reset-policy steps, {aborts} aborts");
+    // Eq. 1 scores goals from the start, not over B_r (which holds only the states after aborts).
+    assert!(!agent.pi_r.buffer().is_empty());
+    let mut scored = 0;
+    for e in &events {
+        if let AgentEvent::GoalSelected { goal, score: Some(score), .. } = e {
+            let mut i = [0.0];
+            agent.estimator_mut().predict(&start, goal, &mut i);
+            assert_eq!(i[0], *score, "the score is I(start, g): a mean over the start alone");
+            scored += 1;
+        }
+    }
+    assert!(scored > 10, "{scored} scored goals");
 
     // Off (the default), the clock never asks.
     let (mut agent, mut env) = rsa(RsaConfig { episodic_resets: false, ..cfg }, 0.3, 0.3);

@@ -163,7 +163,10 @@ impl Rsa {
             return;
         };
         let b_r = self.pi_r.buffer();
-        let src = if b_r.len() >= QUANTILE_SAMPLES { b_r } else { &self.sf_data };
+        // Under the control `episodic_resets` the reset policy acts only right after aborts, so
+        // `B_r` holds abort states alone; every transition is then the reference.
+        let src =
+            if b_r.len() >= QUANTILE_SAMPLES && !self.cfg.episodic_resets { b_r } else { &self.sf_data };
         if src.len() < QUANTILE_SAMPLES.min(64) {
             return;
         }
