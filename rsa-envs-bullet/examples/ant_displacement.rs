@@ -40,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let (mut xy, mut flip) = (Vec::with_capacity(len), Vec::with_capacity(len));
             let mut a = [0.0f32; 8];
             for t in 0..len + SETTLE {
-                if t as u64 % hold == 0 {
+                if (t as u64).is_multiple_of(hold) {
                     a.iter_mut().for_each(|v| *v = rng.random_range(-1.0..=1.0));
                 }
                 env.step(&a)?;

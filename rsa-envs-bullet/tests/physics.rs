@@ -88,7 +88,9 @@ fn free_motion_follows_the_applied_force() {
     assert_relative_eq!(o.state[2], a * n * dt, max_relative = 0.01);
     let x_expected = 0.3 + a * dt * dt * n * (n + 1.0) / 2.0;
     assert_abs_diff_eq!(o.state[0], x_expected, epsilon = 5e-3);
-    assert!(o.state[1].abs() - 0.5 < 1e-4 && o.state[3].abs() < 1e-4, "no sideways drift: {:?}", o.state);
+    // No sideways drift: y stays at 0.5 and vy at 0.
+    assert_abs_diff_eq!(o.state[1], 0.5, epsilon = 1e-4);
+    assert_abs_diff_eq!(o.state[3], 0.0, epsilon = 1e-4);
     assert_abs_diff_eq!(env.height(), r, epsilon = 5e-3); // slides on the floor
     // Keep pushing (diagonally, along the bottom corridor is too short): the speed bound holds.
     env.set_state(&[0.3, 0.5, 0.0, 0.0]).expect("start");
