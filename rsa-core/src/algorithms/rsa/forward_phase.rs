@@ -74,6 +74,13 @@ impl Rsa {
         Ok(stats)
     }
 
+    /// Line 25: the rollout ended (success or `T_forward`) with the step that led to `at`; the
+    /// supervisor already heard of it with that step. Ends it and switches to the reset phase.
+    pub(super) fn close_ended_rollout(&mut self, outcome: Outcome, reason: &str, at: &Observation) {
+        self.end_forward(outcome, Some(&at.achieved_goal), None);
+        self.switch(Phase::Reset, reason, &at.state, true);
+    }
+
     /// End of a forward rollout, as a decision: the outcome is remembered for the next goal
     /// (`failure_endpoint`), the final achieved goal, if given (not for a rollout the supervisor
     /// ended), joins the candidate set `G`, and the rollout is owed its Eq. 3 labels: `e = 1` for

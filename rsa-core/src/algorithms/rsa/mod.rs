@@ -250,8 +250,7 @@ impl Agent for Rsa {
         if self.cur.phase == Phase::Forward
             && let Some((outcome, reason)) = self.forward_outcome(&obs.achieved_goal)
         {
-            self.end_forward(outcome, Some(&obs.achieved_goal), None);
-            self.switch(Phase::Reset, reason, &obs.state, true);
+            self.close_ended_rollout(outcome, reason, obs);
             self.begin_iteration(&obs.state);
         }
         // Lines 8-9: an informative initial state (Eq. 2) or T_reset: go forward.
@@ -307,8 +306,7 @@ impl Agent for Rsa {
             if self.cfg.episodic_resets {
                 // The control: the rollout ends here, as the next `act` would end it, and the
                 // clock resets the agent; the next iteration begins after the reset.
-                self.end_forward(outcome, Some(&step.next_obs.achieved_goal), None);
-                self.switch(Phase::Reset, reason, &step.next_obs.state, true);
+                self.close_ended_rollout(outcome, reason, step.next_obs);
                 self.cur.out.end_episode();
             }
         }
