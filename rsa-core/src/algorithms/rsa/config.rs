@@ -58,6 +58,14 @@ pub struct RsaConfig {
     /// no reset phase. Goals, `I`, `psi` and its aborts stay RSA's, so a run with it tells the
     /// reset-free starts apart from the curriculum's goals when RSA learns less than the oracle.
     pub episodic_resets: bool,
+    /// Upper bound of `psi`'s feature: `phi = min(||m(s') - m(s)||, phi_clip)` (default: unset,
+    /// the paper's `phi`). A variant, not RSA's default: unbounded, the one large move into a
+    /// trap (the hand's cube falling 0.35 m) raises `psi` just before the trap, so `psi` can only
+    /// mark the trap once inside; bounded, every step that moves `m` counts alike and a state a
+    /// few steps from the trap has a short future of movement, i.e. low `psi` (docs/algorithm.md).
+    /// Measured once (HandManipulate, 0.01 with SF gamma 0.99): the LSTD fit broke; off by default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phi_clip: Option<f32>,
     /// Reward penalty of an aborted forward action and of reset actions judged irreversible
     /// (default: 5.0).
     pub penalty: f32,
@@ -130,6 +138,7 @@ impl Default for RsaConfig {
             score_states: 64,
             goal_exploration: 0.0,
             episodic_resets: false,
+            phi_clip: None,
             penalty: 5.0,
             reset_penalty: None,
             sf_warmup: 2000,
@@ -205,6 +214,9 @@ impl RsaConfig {
         }
         if !(self.penalty.is_finite() && self.penalty >= 0.0) {
             return bad("penalty", self.penalty.to_string(), "a number >= 0");
+        }
+        if let Some(c) = self.phi_clip.filter(|c| !(c.is_finite() && *c > 0.0)) {
+            return bad("phi_clip", c.to_string(), "a number > 0 (or leave it out: the unbounded phi)");
         }
         if let Some(p) = self.reset_penalty.filter(|p| !(p.is_finite() && *p >= 0.0)) {
             return bad("reset_penalty", p.to_string(), "a number >= 0 (or leave it out: penalty)");

@@ -4,7 +4,9 @@ use super::owed::AbortedAction;
 use super::*;
 use crate::builtin::{CountExplorerConfig, UniformPolicyConfig};
 use crate::testing::{PointRoom, PointRoomConfig};
-use crate::{AgentEvent, Checkpoint, DataRequest, Env, ModelError, PairBatch, SfBatch, Stats};
+use crate::{
+    AgentEvent, Checkpoint, DataRequest, Env, ModelError, PairBatch, SfBatch, Stats, TransitionBatch,
+};
 
 /// `I(s, g) = exp(-||s - g|| / scale)`: a fixed, known reachability.
 #[derive(Clone)]
@@ -571,4 +573,48 @@ fn episodic_resets_start_every_rollout_where_the_clock_put_the_agent() {
     let (_, clock, _, reset_steps) = drive_with_clock(&mut agent, &mut env, start, 3000);
     assert_eq!(clock, 0);
     assert!(reset_steps > 100, "{reset_steps} reset-policy steps without the control");
+}
+
+/// `psi`'s data: the displacement `||m(s') - m(s)||` of every recorded step, bounded by
+/// `phi_clip` when it is set.
+fn recorded_phi(phi_clip: Option<f32>) -> Vec<(f32, f32)> {
+    let cfg = RsaConfig { sf_warmup: u64::MAX, phi_clip, ..RsaConfig::default() };
+    let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+    drive(&mut agent, &mut env, 300);
+    let mut batch = TransitionBatch::new(agent.sf_data.len(), agent.sf_data.dims());
+    agent.sf_data.recent(&mut batch);
+    (0..batch.n)
+        .map(|i| {
+            let moved = crate::l2(&batch.next_states[2 * i..2 * i + 2], &batch.states[2 * i..2 * i + 2]);
+            (moved, batch.rewards[i])
+        })
+        .collect()
+}
+
+#[test]
+fn phi_is_the_displacement_of_m_and_phi_clip_bounds_it() {
+    let free = recorded_phi(None);
+    assert_eq!(free.len(), 300);
+    for (moved, phi) in &free {
+        approx::assert_abs_diff_eq!(*phi, *moved, epsilon = 1e-6);
+    }
+    let clip = 0.02;
+    assert!(
+        free.iter().filter(|(m, _)| *m > clip).count() > 100,
+        "the room's steps mostly move more than the clip"
+    );
+    let bounded = recorded_phi(Some(clip));
+    for (moved, phi) in &bounded {
+        approx::assert_abs_diff_eq!(*phi, moved.min(clip), epsilon = 1e-6);
+    }
+    assert!(bounded.iter().any(|(m, _)| *m < clip), "small steps keep their displacement");
+}
+
+#[test]
+fn phi_clip_must_be_positive() {
+    for c in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        let err = RsaConfig { phi_clip: Some(c), ..RsaConfig::default() }.validate("algorithm").unwrap_err();
+        assert!(err.to_string().contains("algorithm.phi_clip"), "{err}");
+    }
+    assert!(RsaConfig { phi_clip: Some(0.01), ..RsaConfig::default() }.validate("algorithm").is_ok());
 }

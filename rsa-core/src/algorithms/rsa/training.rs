@@ -71,7 +71,8 @@ impl Rsa {
         if !self.cfg.use_sf {
             return;
         }
-        let phi = l2(&step.next_obs.achieved_goal, &step.obs.achieved_goal);
+        let moved = l2(&step.next_obs.achieved_goal, &step.obs.achieved_goal);
+        let phi = self.cfg.phi_clip.map_or(moved, |c| moved.min(c));
         self.sf_data.push(&Transition {
             state: &step.obs.state,
             action: step.action,
