@@ -29,6 +29,10 @@ pub struct DiagnoseArgs {
     /// Most rows read from each replay buffer for psi.
     #[arg(long, default_value_t = DiagnoseOptions::default().buffer_rows)]
     pub buffer_rows: usize,
+    /// Most rows per buffer when the task cannot label a state by itself (each is set and
+    /// settled under the zero action, e.g. the hand: does the cube fall?).
+    #[arg(long, default_value_t = DiagnoseOptions::default().settled_rows)]
+    pub settled_rows: usize,
 }
 
 /// Runs the diagnosis and prints the table or the JSON.
@@ -38,6 +42,7 @@ pub fn diagnose(registry: &Registry, a: &DiagnoseArgs) -> Result<(), CliError> {
         max_checkpoints: a.max_checkpoints,
         pairs: a.pairs,
         buffer_rows: a.buffer_rows,
+        settled_rows: a.settled_rows,
         ..DiagnoseOptions::default()
     };
     let out = diagnose_run(&a.run_dir, registry, &opts).map_err(|e| CliError::Render(e.to_string()))?;

@@ -7,6 +7,7 @@ use rsa_core::scene::TopDownLayout;
 use rsa_core::{AgentEvent, BufferRows, Env};
 use serde::Serialize;
 
+use super::trap_label;
 use crate::viz::VizError;
 
 /// One abort of the forward phase, as logged.
@@ -85,7 +86,9 @@ pub struct AbortReport {
     pub aborts: usize,
     /// Of those, with a logged state.
     pub with_state: usize,
-    /// Of those, whose state is itself inside a trap (too late to avoid it).
+    /// Of those, whose state is itself inside a trap (too late to avoid it): the task's own label
+    /// where it has one, else the state set and settled ([`trap_label`]); on the hand "the cube
+    /// falls when the hand lets go", i.e. how many aborts stopped a rollout about to drop it.
     pub in_trap: Option<usize>,
     /// Of those, whose `m(s)` lies within `reach` of a pit opening (`in_trap` included).
     pub within_reach: Option<usize>,
@@ -97,25 +100,25 @@ pub struct AbortReport {
     pub reach_source: Option<&'static str>,
 }
 
-/// Counts the aborts in `(after_step, to_step]`; the trap columns need a layout with pits
-/// and a reach.
+/// Counts the aborts in `(after_step, to_step]`; `in_trap` labels each located abort with
+/// [`trap_label`] (`None` if the env refuses one of the states), `within_reach` needs a layout with
+/// pits and a reach.
 pub fn score_aborts(
     aborts: &[AbortRecord],
     after_step: u64,
     to_step: u64,
-    env: &dyn Env,
+    env: &mut dyn Env,
     geometry: Option<&TopDownLayout>,
     reach: Option<(f32, &'static str)>,
 ) -> AbortReport {
-    let spec = env.spec();
+    let (state_dim, goal_dim) = (env.spec().state_dim, env.spec().goal_dim);
     let window: Vec<&AbortRecord> =
         aborts.iter().filter(|a| a.step > after_step && a.step <= to_step).collect();
-    let located: Vec<&AbortRecord> =
-        window.iter().copied().filter(|a| a.state.len() == spec.state_dim).collect();
-    let in_trap = located.iter().map(|a| env.is_irreversible_state(&a.state)).collect::<Option<Vec<bool>>>();
-    let mut m = vec![0.0; spec.goal_dim];
+    let located: Vec<&AbortRecord> = window.iter().copied().filter(|a| a.state.len() == state_dim).collect();
+    let in_trap = located.iter().map(|a| trap_label(env, &a.state)).collect::<Option<Vec<bool>>>();
+    let mut m = vec![0.0; goal_dim];
     let within = match (geometry, reach) {
-        (Some(g), Some((r, _))) if !g.pits.is_empty() && spec.goal_dim == 2 => located
+        (Some(g), Some((r, _))) if !g.pits.is_empty() && goal_dim == 2 => located
             .iter()
             .map(|a| {
                 env.achieved_goal_of(&a.state, &mut m);
@@ -138,5 +141,35 @@ pub fn score_aborts(
             .map(|k| k as f64 / located.len() as f64),
         reach: reach.map(|r| r.0),
         reach_source: reach.map(|r| r.1),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rsa_core::builtin::{PointRoom, PointRoomConfig};
+
+    fn abort_at(step: u64, state: Vec<f32>) -> AbortRecord {
+        AbortRecord { step, psi: 0.0, lambda3: 1.0, state }
+    }
+
+    #[test]
+    fn a_task_that_cannot_label_a_state_gets_its_aborts_labelled_by_settling_them() {
+        // The room's trap is the bottom-right corner; the room has no is_irreversible_state, so
+        // each abort state is set, settled and judged by is_irreversible.
+        let mut env = PointRoom::new(PointRoomConfig::with_corner_trap()).expect("room");
+        assert_eq!(env.is_irreversible_state(&[0.9, 0.1]), None, "the fallback is what is tested");
+        let aborts = [
+            abort_at(5, vec![0.9, 0.1]),  // in the trap
+            abort_at(6, vec![0.2, 0.8]),  // free
+            abort_at(7, vec![0.8, 0.05]), // in the trap
+            abort_at(8, vec![]),          // logged without a state
+            abort_at(20, vec![0.9, 0.1]), // after the checkpoint
+        ];
+        let r = score_aborts(&aborts, 0, 10, &mut env, None, None);
+        assert_eq!((r.aborts, r.with_state, r.in_trap), (4, 3, Some(2)));
+        assert_eq!((r.within_reach, r.share_within_reach), (None, None), "no pit layout, no reach");
+        let later = score_aborts(&aborts, 10, 30, &mut env, None, None);
+        assert_eq!((later.aborts, later.in_trap), (1, Some(1)));
     }
 }

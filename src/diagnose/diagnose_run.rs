@@ -31,10 +31,6 @@ fn planar(layout: &TopDownLayout, spec: &EnvSpec, rest: &[f32]) -> Result<(), St
     Ok(())
 }
 
-/// Most buffer rows labelled per buffer when the task cannot label a state by itself (each label
-/// then costs a `set_state` and up to [`SETTLE_STEPS`] control steps).
-const FALLBACK_BUFFER_ROWS: usize = 500;
-
 /// Options of [`diagnose_run`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiagnoseOptions {
@@ -46,6 +42,10 @@ pub struct DiagnoseOptions {
     pub pairs: usize,
     /// Most rows read from each replay buffer (default: 10000).
     pub buffer_rows: usize,
+    /// Most rows per buffer when the task cannot label a state by itself, so that each label costs
+    /// a `set_state` and up to [`SETTLE_STEPS`] control steps (default: 500; the hand drops the
+    /// cube on ~1-3 % of its buffer rows, so a drop AUC wants several thousand).
+    pub settled_rows: usize,
     /// Random actions per psi grid state besides action 0 (default: 3).
     pub random_actions: usize,
     /// Seed of the pairs, the buffer draws and the random actions (default: 0).
@@ -54,7 +54,15 @@ pub struct DiagnoseOptions {
 
 impl Default for DiagnoseOptions {
     fn default() -> Self {
-        Self { out: None, max_checkpoints: 0, pairs: 300, buffer_rows: 10_000, random_actions: 3, seed: 0 }
+        Self {
+            out: None,
+            max_checkpoints: 0,
+            pairs: 300,
+            buffer_rows: 10_000,
+            settled_rows: 500,
+            random_actions: 3,
+            seed: 0,
+        }
     }
 }
 
@@ -164,8 +172,7 @@ pub fn diagnose_run(
         ));
     }
     let self_labelled = env.is_irreversible_state(&rest).is_some();
-    let buffer_cap =
-        if self_labelled { opts.buffer_rows } else { opts.buffer_rows.min(FALLBACK_BUFFER_ROWS) };
+    let buffer_cap = if self_labelled { opts.buffer_rows } else { opts.buffer_rows.min(opts.settled_rows) };
     if !self_labelled {
         notes.push(format!(
             "task \"{}\" cannot label a state by itself (Env::is_irreversible_state): each state is set, settled \
@@ -278,7 +285,7 @@ pub fn diagnose_run(
         };
         let rows: Vec<&rsa_core::BufferRows> = drawn.iter().map(|(_, r)| r).collect();
         let reach = geometry.as_ref().and_then(|g| step_reach(g, env.as_ref(), &rows));
-        let aborts = score_aborts(&aborts, after_step, env_step, env.as_ref(), geometry.as_ref(), reach);
+        let aborts = score_aborts(&aborts, after_step, env_step, env.as_mut(), geometry.as_ref(), reach);
         after_step = env_step;
         checkpoints.push(CheckpointDiagnosis {
             env_step,

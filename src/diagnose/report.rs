@@ -146,7 +146,13 @@ impl DiagnoseReport {
         for c in &self.checkpoints {
             let r = &c.reachability.all;
             let a = &c.aborts;
-            let near = a.within_reach.map_or_else(|| "-".into(), |k| k.to_string());
+            // A task without a pit layout (the hand) has no `near`; its aborts show the ones whose
+            // state settles into a trap instead, marked `t`.
+            let near = match (a.within_reach, a.in_trap) {
+                (Some(k), _) => k.to_string(),
+                (None, Some(k)) => format!("t{k}"),
+                (None, None) => "-".into(),
+            };
             row(
                 &mut t,
                 [
@@ -201,6 +207,12 @@ impl DiagnoseReport {
                 let _ = writeln!(
                     t,
                     "  aborts near/n: since the previous row, m(s) within {r:.3} ({src}) of a pit opening / all"
+                );
+            } else if c.aborts.in_trap.is_some() {
+                let _ = writeln!(
+                    t,
+                    "  aborts tK/n: since the previous row, K whose state is a trap state (set, settled under the zero \
+                     action, judged) / all"
                 );
             }
             if c.informative.is_some() {
