@@ -87,26 +87,79 @@ fn rsa(cfg: RsaConfig, sie_scale: f32, x_trap: f32) -> (Rsa, PointRoom) {
     (Rsa::new(cfg, task, parts, 3).unwrap(), room)
 }
 
-/// Drives `agent` on `env` for `steps`, returning all events.
-fn drive(agent: &mut Rsa, env: &mut PointRoom, steps: usize) -> Vec<AgentEvent> {
-    let mut events = vec![];
+/// How a test's supervisor resets the agent.
+#[derive(Clone, Copy)]
+enum Supervisor {
+    /// As the trainer's: a manual reset (`env.manual_reset`) once the agent has been irreversible
+    /// for `patience` steps or a phase ends there (1: at once).
+    Patience(u64),
+    /// Every reset puts the agent at `start`: the manual one at once when irreversible, and the
+    /// clock's whenever the agent asks for it (`Feedback::episode_reset`).
+    Clock { start: [f32; 2] },
+}
+
+/// What a drive saw.
+#[derive(Default)]
+struct Drive {
+    /// Every event, the feedback's and those left in the agent's outbox.
+    events: Vec<AgentEvent>,
+    /// The goal in force at each `act`.
+    pursued: Vec<Vec<f32>>,
+    /// Manual resets (the agent irreversible).
+    manual: u64,
+    /// Resets by the clock.
+    clock: u64,
+    /// Env steps the reset policy acted.
+    reset_steps: u64,
+}
+
+/// Drives `agent` on `env` for `steps` env steps as the trainer does, `supervisor` resetting it.
+fn drive_with(agent: &mut Rsa, env: &mut PointRoom, steps: u64, supervisor: Supervisor) -> Drive {
+    let (mut d, mut stuck_for) = (Drive::default(), 0);
     let mut unit = [0.0; 2];
     for i in 0..steps {
         let obs = env.observe();
         agent.act(&obs, &mut unit).unwrap();
+        d.pursued.push(agent.goal().to_vec());
+        d.reset_steps += u64::from(agent.phase() == Phase::Reset);
         env.step(&unit).unwrap();
         let next = env.observe();
-        let fb = agent
-            .observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i as u64 + 1 })
-            .unwrap();
-        events.extend(fb.events);
-        events.extend(agent.cur.out.take_events());
-        if env.is_irreversible() {
-            env.manual_reset(&mut stream(i as u64, "r")).unwrap();
-            agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
+        let fb =
+            agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
+        d.events.extend(fb.events);
+        d.events.extend(agent.cur.out.take_events());
+        stuck_for = if env.is_irreversible() { stuck_for + 1 } else { 0 };
+        match supervisor {
+            Supervisor::Patience(patience) => {
+                if stuck_for > 0 && (stuck_for >= patience || fb.phase_ended) {
+                    env.manual_reset(&mut stream(i, "r")).unwrap();
+                    agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
+                    d.manual += 1;
+                    stuck_for = 0;
+                }
+            }
+            Supervisor::Clock { start } => {
+                let cause = if stuck_for > 0 {
+                    d.manual += 1;
+                    ResetCause::Irreversible
+                } else if fb.episode_reset {
+                    d.clock += 1;
+                    ResetCause::EpisodeEnd
+                } else {
+                    continue;
+                };
+                env.set_state(&start).unwrap();
+                agent.on_manual_reset(&env.observe(), &cause).unwrap();
+                stuck_for = 0;
+            }
         }
     }
-    events
+    d
+}
+
+/// Drives `agent` for `steps`, a manual reset as soon as it is irreversible; returns all events.
+fn drive(agent: &mut Rsa, env: &mut PointRoom, steps: u64) -> Vec<AgentEvent> {
+    drive_with(agent, env, steps, Supervisor::Patience(1)).events
 }
 
 #[test]
@@ -270,31 +323,6 @@ fn reset_actions_judged_irreversible_get_the_reset_penalty_when_set() {
     }
 }
 
-/// Drives like the trainer's supervisor: a manual reset once the agent has been irreversible for
-/// `patience` steps or a phase ends there. Returns every goal the agent pursued (the goal in
-/// force at each `act`) and the number of manual resets.
-fn drive_supervised(agent: &mut Rsa, env: &mut PointRoom, steps: u64, patience: u64) -> (Vec<Vec<f32>>, u64) {
-    let (mut pursued, mut resets, mut stuck_for) = (vec![], 0, 0);
-    let mut unit = [0.0; 2];
-    for i in 0..steps {
-        let obs = env.observe();
-        agent.act(&obs, &mut unit).unwrap();
-        pursued.push(agent.goal().to_vec());
-        env.step(&unit).unwrap();
-        let next = env.observe();
-        let fb =
-            agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
-        stuck_for = if env.is_irreversible() { stuck_for + 1 } else { 0 };
-        if stuck_for > 0 && (stuck_for >= patience || fb.phase_ended) {
-            env.manual_reset(&mut stream(i, "r")).unwrap();
-            agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
-            resets += 1;
-            stuck_for = 0;
-        }
-    }
-    (pursued, resets)
-}
-
 #[test]
 fn an_endpoint_the_supervisor_had_to_reset_is_never_a_goal() {
     // Short forward rollouts that often time out inside the corner trap, no abort (psi never
@@ -313,7 +341,8 @@ fn an_endpoint_the_supervisor_had_to_reset_is_never_a_goal() {
         let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
         agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
         let trap = PointRoomConfig::with_corner_trap().traps[0];
-        let (pursued, resets) = drive_supervised(&mut agent, &mut env, 6000, 3);
+        let Drive { pursued, manual: resets, .. } =
+            drive_with(&mut agent, &mut env, 6000, Supervisor::Patience(3));
         assert!(resets > 10, "the trap was rarely entered ({resets}); the test says little");
         // rho_g excludes the trap, so a goal inside it can only be an endpoint of a rollout.
         let in_trap = pursued.iter().filter(|g| trap.contains(g[0], g[1])).count();
@@ -479,41 +508,6 @@ fn goal_exploration_outside_zero_to_one_is_refused_naming_the_field() {
     assert!(err.contains("algorithm.goal_exploration") && err.contains("[0, 1]"), "{err}");
 }
 
-/// Drives `agent` as the trainer does, the clock's reset (`Feedback::episode_reset`) and the
-/// supervisor's both putting the agent at `start`. Returns the events, the resets by the clock,
-/// the manual ones and the env steps the reset policy acted.
-fn drive_with_clock(
-    agent: &mut Rsa,
-    env: &mut PointRoom,
-    start: [f32; 2],
-    steps: u64,
-) -> (Vec<AgentEvent>, u64, u64, u64) {
-    let (mut events, mut clock, mut manual, mut reset_steps) = (vec![], 0, 0, 0);
-    let mut unit = [0.0; 2];
-    for i in 0..steps {
-        let obs = env.observe();
-        agent.act(&obs, &mut unit).unwrap();
-        reset_steps += u64::from(agent.phase() == Phase::Reset);
-        env.step(&unit).unwrap();
-        let next = env.observe();
-        let fb =
-            agent.observe(StepRecord { obs: &obs, action: &unit, next_obs: &next, env_step: i + 1 }).unwrap();
-        events.extend(fb.events);
-        let cause = if env.is_irreversible() {
-            manual += 1;
-            ResetCause::Irreversible
-        } else if fb.episode_reset {
-            clock += 1;
-            ResetCause::EpisodeEnd
-        } else {
-            continue;
-        };
-        env.set_state(&start).unwrap();
-        agent.on_manual_reset(&env.observe(), &cause).unwrap();
-    }
-    (events, clock, manual, reset_steps)
-}
-
 #[test]
 fn episodic_resets_start_every_rollout_where_the_clock_put_the_agent() {
     // psi = 0 beyond x = 0.3: forward rollouts heading there are aborted.
@@ -528,7 +522,8 @@ fn episodic_resets_start_every_rollout_where_the_clock_put_the_agent() {
     let start = [0.1, 0.1];
     env.set_state(&start).unwrap();
     agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
-    let (events, clock, manual, reset_steps) = drive_with_clock(&mut agent, &mut env, start, 3000);
+    let Drive { events, clock, manual, reset_steps, .. } =
+        drive_with(&mut agent, &mut env, 3000, Supervisor::Clock { start });
     let (mut ended, mut aborts, mut starts) = (0, 0, 0);
     for e in &events {
         match e {
@@ -570,7 +565,8 @@ fn episodic_resets_start_every_rollout_where_the_clock_put_the_agent() {
     let (mut agent, mut env) = rsa(RsaConfig { episodic_resets: false, ..cfg }, 0.3, 0.3);
     env.set_state(&start).unwrap();
     agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
-    let (_, clock, _, reset_steps) = drive_with_clock(&mut agent, &mut env, start, 3000);
+    let Drive { clock, reset_steps, .. } =
+        drive_with(&mut agent, &mut env, 3000, Supervisor::Clock { start });
     assert_eq!(clock, 0);
     assert!(reset_steps > 100, "{reset_steps} reset-policy steps without the control");
 }
