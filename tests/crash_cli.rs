@@ -6,6 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+use common::{assert_logs_clean, empty_dir};
+
 const RSA: &str = env!("CARGO_BIN_EXE_rsa");
 
 /// RSA on the toy trap room with checkpoints every 50 steps: a long run that is cheap to kill.
@@ -47,13 +50,6 @@ kind = "linear-sf"
 [explorer]
 kind = "count"
 "#;
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rsa-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("dir");
-    d
-}
 
 fn config(dir: &Path) -> PathBuf {
     let p = dir.join("toy.toml");
@@ -98,23 +94,6 @@ fn wait_for_checkpoint(run: &Path, child: &mut Child) {
     panic!("no checkpoint within 60 s");
 }
 
-/// Metrics steps strictly increase; every events line parses and steps never go back.
-fn assert_logs_clean(run: &Path) {
-    let metrics = std::fs::read_to_string(run.join("metrics.csv")).expect("metrics");
-    let steps: Vec<u64> =
-        metrics.lines().skip(1).map(|l| l.split(',').next().unwrap_or("").parse().expect("row")).collect();
-    assert!(steps.windows(2).all(|w| w[0] < w[1]), "duplicate or unordered rows: {steps:?}");
-    let events = std::fs::read_to_string(run.join("events.jsonl")).expect("events");
-    let mut last = 0;
-    for (i, line) in events.lines().enumerate() {
-        let v: serde_json::Value =
-            serde_json::from_str(line).unwrap_or_else(|e| panic!("events.jsonl line {}: {e}: {line}", i + 1));
-        let s = v["step"].as_u64().expect("step");
-        assert!(s >= last, "events.jsonl line {}: step {s} after {last}", i + 1);
-        last = s;
-    }
-}
-
 /// A small deterministic pseudo-random sequence (no rand dependency here).
 fn delays(seed: u64, n: usize) -> Vec<u64> {
     let mut x = seed;
@@ -130,7 +109,7 @@ fn delays(seed: u64, n: usize) -> Vec<u64> {
 
 #[test]
 fn sigkill_at_random_times_then_resume_leaves_clean_logs() {
-    let dir = tempdir("kill9");
+    let dir = empty_dir("cli", "kill9");
     let cfg = config(&dir);
     let run = dir.join("run");
     let run_s = run.to_str().expect("utf-8 path");
@@ -172,7 +151,7 @@ fn sigkill_at_random_times_then_resume_leaves_clean_logs() {
 
 #[test]
 fn ctrl_c_writes_a_final_checkpoint_and_says_how_to_resume() {
-    let dir = tempdir("sigint");
+    let dir = empty_dir("cli", "sigint");
     let cfg = config(&dir);
     let run = dir.join("run");
     let run_s = run.to_str().expect("utf-8 path");
@@ -227,7 +206,7 @@ fn ctrl_c_writes_a_final_checkpoint_and_says_how_to_resume() {
 
 #[test]
 fn out_on_an_existing_run_is_refused_unless_forced_and_resume_refuses_breaking_overrides() {
-    let dir = tempdir("out");
+    let dir = empty_dir("cli", "out");
     let cfg = config(&dir);
     let cfg_s = cfg.to_str().expect("path");
     let run = dir.join("run");
@@ -281,7 +260,7 @@ fn bad_configs_fail_fast_naming_the_field_with_short_messages() {
     assert!(err.contains("train.eval_every"), "{err}");
 
     // A long broken line comes back cut, not whole; a file over the limit is refused unread.
-    let dir = tempdir("huge");
+    let dir = empty_dir("cli", "huge");
     for (name, n) in [("long.toml", 200_000), ("huge.toml", 2_000_000)] {
         let p = dir.join(name);
         std::fs::write(&p, format!("seed = [{}]]\n", vec!["1"; n].join(","))).expect("write");
@@ -321,7 +300,7 @@ fn a_closed_stdout_ends_quietly() {
 
 #[test]
 fn compare_refuses_to_reuse_run_directories_unless_forced() {
-    let dir = tempdir("compare");
+    let dir = empty_dir("cli", "compare");
     let out = dir.join("cmp");
     // A run of an earlier compare, as it would have left it.
     let old = out.join("rsa").join("seed_0");
@@ -361,7 +340,7 @@ fn last_checkpoint(run: &Path) -> u64 {
 
 #[test]
 fn an_interrupted_local_compare_goes_on_with_resume() {
-    let dir = tempdir("compare-resume");
+    let dir = empty_dir("cli", "compare-resume");
     let out = dir.join("cmp");
     let cfg = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/compare/toy-room-trap.toml");
     let out_s = out.to_str().expect("path");

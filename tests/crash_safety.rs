@@ -2,10 +2,13 @@
 //! checkpoint never prevents a resume; damaged checkpoints are skipped and named; a resumed
 //! point-imaze-trap (Bullet) run is bit-identical to an uninterrupted one.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rsa::core::trainer::{RunDir, WRITE_POINTS, WriteFault};
 use rsa::plugins::{Experiment, ExperimentConfig, Registry};
+
+mod common;
+use common::{assert_logs_clean, fresh_dir};
 
 /// RSA on the toy trap room, small enough for many runs (as in `train_pipeline.rs`).
 const TOY_RSA: &str = r#"
@@ -95,12 +98,6 @@ fn load(text: &str, sets: &[&str]) -> ExperimentConfig {
     ExperimentConfig::load(text, &sets, &Registry::with_builtins()).expect("config")
 }
 
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rsa-crash-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
 /// `metrics.csv` as text without the wall-time column.
 fn metrics_without_time(dir: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(dir.join("metrics.csv")).expect("metrics");
@@ -118,21 +115,6 @@ fn stats(dir: &Path) -> String {
     std::fs::read_to_string(dir.join("stats.csv")).expect("stats.csv")
 }
 
-/// Every events line parses, steps never go back, metrics steps strictly increase.
-fn assert_logs_clean(dir: &Path) {
-    let rows = RunDir::read_metrics(dir).expect("metrics parse");
-    assert!(rows.windows(2).all(|w| w[0].env_step < w[1].env_step), "duplicate or unordered rows: {rows:?}");
-    let events = std::fs::read_to_string(dir.join("events.jsonl")).expect("events");
-    let mut last = 0;
-    for (i, line) in events.lines().enumerate() {
-        let v: serde_json::Value =
-            serde_json::from_str(line).unwrap_or_else(|e| panic!("events.jsonl line {}: {e}: {line}", i + 1));
-        let step = v["step"].as_u64().expect("step");
-        assert!(step >= last, "events.jsonl line {}: step {step} after {last}", i + 1);
-        last = step;
-    }
-}
-
 fn run(cfg: &ExperimentConfig, dir: &Path, resume: bool) -> Experiment {
     let mut exp = Experiment::build(cfg, &Registry::with_builtins(), Some(dir), resume).expect("build");
     exp.trainer.run(&mut ()).expect("run");
@@ -141,7 +123,7 @@ fn run(cfg: &ExperimentConfig, dir: &Path, resume: bool) -> Experiment {
 
 #[test]
 fn a_kill_at_every_write_point_of_a_checkpoint_never_prevents_resume() {
-    let whole = tempdir("whole");
+    let whole = fresh_dir("crash", "whole");
     let cfg = load(TOY_RSA, &[]);
     run(&cfg, &whole, false);
     let reference = metrics_without_time(&whole);
@@ -157,7 +139,7 @@ fn a_kill_at_every_write_point_of_a_checkpoint_never_prevents_resume() {
     assert_eq!(ckpts(&whole), 2, "keep_checkpoints = 2 prunes the oldest of three");
 
     for n in 0..WRITE_POINTS {
-        let dir = tempdir(&format!("kill{n}"));
+        let dir = fresh_dir("crash", &format!("kill{n}"));
         run(&load(TOY_RSA, &["train.steps=300"]), &dir, false);
         // Continue towards 600 and die while writing the checkpoint of step 600.
         let mut exp = Experiment::build(&cfg, &Registry::with_builtins(), Some(&dir), true).expect("resume");
@@ -191,7 +173,7 @@ fn a_kill_at_every_write_point_of_a_checkpoint_never_prevents_resume() {
 
 #[test]
 fn damaged_checkpoints_are_skipped_named_and_set_aside() {
-    let dir = tempdir("damaged");
+    let dir = fresh_dir("crash", "damaged");
     let cfg = load(TOY_RSA, &["train.steps=600", "train.keep_checkpoints=0"]);
     run(&cfg, &dir, false);
     let newest = dir.join("checkpoints").join("step_0000000600.ckpt");
@@ -228,7 +210,7 @@ fn damaged_checkpoints_are_skipped_named_and_set_aside() {
 
 #[test]
 fn a_torn_last_line_is_dropped_not_fused() {
-    let dir = tempdir("torn");
+    let dir = fresh_dir("crash", "torn");
     let cfg = load(TOY_RSA, &["train.steps=600"]);
     run(&cfg, &dir, false);
     // A kill in the middle of a write: half a row and half an event line after the checkpoint.
@@ -244,7 +226,7 @@ fn a_torn_last_line_is_dropped_not_fused() {
     let t = exp.resumed.expect("resumed").truncated;
     assert_eq!((t.metrics_rows, t.event_lines, t.stats_rows), (1, 1, 1));
     assert_logs_clean(&dir);
-    let whole = tempdir("torn-whole");
+    let whole = fresh_dir("crash", "torn-whole");
     run(&load(TOY_RSA, &[]), &whole, false);
     assert_eq!(metrics_without_time(&dir), metrics_without_time(&whole));
     assert_eq!(stats(&dir), stats(&whole));
@@ -254,7 +236,7 @@ fn a_torn_last_line_is_dropped_not_fused() {
 
 #[test]
 fn resumed_point_imaze_trap_run_is_bit_identical_to_an_uninterrupted_one() {
-    let whole = tempdir("trap-whole");
+    let whole = fresh_dir("crash", "trap-whole");
     let t0 = std::time::Instant::now();
     let exp = run(&load(TRAP_RSA, &[]), &whole, false);
     let resets = exp.trainer.manual_resets();
@@ -263,7 +245,7 @@ fn resumed_point_imaze_trap_run_is_bit_identical_to_an_uninterrupted_one() {
 
     // Stopped at 3800 (as if killed: rows of 3500 and 3800 after the checkpoint of 3000), resumed
     // from 3000.
-    let split = tempdir("trap-split");
+    let split = fresh_dir("crash", "trap-split");
     run(&load(TRAP_RSA, &["train.steps=3800"]), &split, false);
     let exp = run(&load(TRAP_RSA, &[]), &split, true);
     let r = exp.resumed.as_ref().expect("resumed");
@@ -341,9 +323,9 @@ fn resumed_ant_trap_run_is_bit_identical_too() {
         s.push(steps);
         load(&text, &s)
     };
-    let whole = tempdir("ant-whole");
+    let whole = fresh_dir("crash", "ant-whole");
     run(&with("train.steps=1800"), &whole, false);
-    let split = tempdir("ant-split");
+    let split = fresh_dir("crash", "ant-split");
     run(&with("train.steps=1000"), &split, false);
     let exp = run(&with("train.steps=1800"), &split, true);
     let r = exp.resumed.as_ref().expect("resumed");

@@ -9,6 +9,9 @@ use rsa::core::trainer::{Evaluator, RunDir, Supervisor, Trainer};
 use rsa::core::{Env, EnvError, EnvSpec, Rng, TaskInfo, stream};
 use rsa::plugins::{Experiment, ExperimentConfig, Registry};
 
+mod common;
+use common::fresh_dir;
+
 const TOY_RSA: &str = r#"
 seed = 3
 [train]
@@ -70,7 +73,7 @@ fn metrics_without_time(dir: &Path) -> Vec<(u64, String, u64, u64, u64)> {
 
 #[test]
 fn a_run_writes_config_metrics_and_events() {
-    let dir = tempdir("files");
+    let dir = fresh_dir("test", "files");
     let reg = Registry::with_builtins();
     let cfg = load(&["train.checkpoint_every=0"]);
     let mut exp = Experiment::build(&cfg, &reg, Some(&dir), false).unwrap();
@@ -93,11 +96,11 @@ fn a_run_writes_config_metrics_and_events() {
 #[test]
 fn resumed_run_matches_an_uninterrupted_one() {
     let reg = Registry::with_builtins();
-    let whole = tempdir("whole");
+    let whole = fresh_dir("test", "whole");
     let cfg = load(&[]);
     Experiment::build(&cfg, &reg, Some(&whole), false).unwrap().trainer.run(&mut ()).unwrap();
 
-    let split = tempdir("split");
+    let split = fresh_dir("test", "split");
     let first = load(&["train.steps=600"]);
     Experiment::build(&first, &reg, Some(&split), false).unwrap().trainer.run(&mut ()).unwrap();
     let mut resumed = Experiment::build(&cfg, &reg, Some(&split), true).unwrap();
@@ -162,12 +165,6 @@ fn only_the_supervisor_resets_and_every_reset_is_counted() {
     assert!(summary.manual_resets > 0, "the trap was never entered; the test says nothing");
     // The initial placement plus one call per counted manual reset, and nothing else.
     assert_eq!(resets.load(Ordering::Relaxed), summary.manual_resets + 1);
-}
-
-fn tempdir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("rsa-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
 }
 
 #[test]

@@ -10,6 +10,9 @@ use rsa::viz::{
     load_run_config, plot_runs, plot_scalars, read_scalar, viz_figure_size, viz_run,
 };
 
+mod common;
+use common::fresh_dir;
+
 const TINY_RSA: &str = r#"
 seed = 5
 [train]
@@ -71,16 +74,10 @@ fn run() -> &'static Path {
     })
 }
 
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rsa-test-viz-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
 #[test]
 fn viz_draws_every_checkpoint_with_i_in_unit_range_and_not_constant() {
     let reg = Registry::with_builtins();
-    let out_dir = tempdir("out");
+    let out_dir = fresh_dir("test-viz", "out");
     let opts = VizOptions { out: Some(out_dir.clone()), ..VizOptions::default() };
     let out = viz_run(run(), &reg, &opts).expect("viz");
     let png = out.maps.clone().expect("RSA has maps");
@@ -119,7 +116,8 @@ fn viz_draws_every_checkpoint_with_i_in_unit_range_and_not_constant() {
 #[test]
 fn viz_of_fewer_columns_keeps_the_last_checkpoint() {
     let reg = Registry::with_builtins();
-    let opts = VizOptions { out: Some(tempdir("one")), max_checkpoints: 1, ..VizOptions::default() };
+    let opts =
+        VizOptions { out: Some(fresh_dir("test-viz", "one")), max_checkpoints: 1, ..VizOptions::default() };
     let out = viz_run(run(), &reg, &opts).expect("viz");
     assert_eq!(out.checkpoints.iter().map(|c| c.env_step).collect::<Vec<_>>(), vec![600]);
     assert_eq!(png_size(&out.maps.expect("maps")), (420, 4 * 340));
@@ -128,7 +126,7 @@ fn viz_of_fewer_columns_keeps_the_last_checkpoint() {
 #[test]
 fn viz_without_checkpoints_draws_phase_ends_only_and_refuses_a_run_without_a_maze() {
     let reg = Registry::with_builtins();
-    let dir = tempdir("nockpt");
+    let dir = fresh_dir("test-viz", "nockpt");
     std::fs::create_dir_all(dir.join("checkpoints")).expect("dir");
     for f in ["config.toml", "events.jsonl"] {
         std::fs::copy(run().join(f), dir.join(f)).expect("copy");
@@ -145,7 +143,7 @@ fn viz_without_checkpoints_draws_phase_ends_only_and_refuses_a_run_without_a_maz
 
 #[test]
 fn plot_draws_the_curves_of_runs() {
-    let out = tempdir("plot").with_extension("png");
+    let out = fresh_dir("test-viz", "plot").with_extension("png");
     plot_runs(&[run(), run()], &out).expect("plot");
     assert_eq!(png_size(&out), rsa::plot::FIGURE_SIZE);
     assert!(matches!(plot_runs(&[], &out), Err(VizError::Unsupported(_))));
@@ -158,7 +156,7 @@ fn plot_draws_named_statistics_and_names_the_ones_there_are() {
     assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), vec![200, 400, 600], "one mean per window");
     assert!(rows.iter().all(|r| r.1.is_finite() && r.1 >= 0.0), "a squared TD error: {rows:?}");
     assert!(names.contains("reset/losses/critic") && names.contains("losses/sie_bce"), "{names:?}");
-    let out = tempdir("scalars").with_extension("png");
+    let out = fresh_dir("test-viz", "scalars").with_extension("png");
     let labels = vec!["tiny".to_string()];
     let two = ["forward/losses/critic".to_string(), "charts/sie_positive_rate".to_string()];
     plot_scalars(&[run()], &labels, &two, &out).expect("plot");
