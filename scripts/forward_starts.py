@@ -9,7 +9,8 @@ rho_0's start (the first one logged, taken right after the env's reset):
 - the hand's joint distance from its rho_0 pose (L2 over the 24 joint angles, state 0..23, rad).
 
 Prints, per run, the forward starts by why the forward phase began (Eq. 2's informative state,
-`t_reset`, and the first start after a manual reset, which follows a reset phase from rho_0), the
+`t_reset`, and the first start after a manual reset, which follows a reset phase from rho_0; in
+brackets how many of them are rho_0-like, see below), the
 quantiles of the three measures, and the share of starts within 1 cm and 10 degrees, and within 2 cm
 and 20 degrees, of rho_0's cube (starts an evaluation episode could have, up to the z rotation and
 the fingers), and within 1 cm, 10 degrees and 0.3 rad of rho_0's joints (rho_0-like: rho_0 itself
@@ -67,7 +68,7 @@ def main():
     ap.add_argument("--from", dest="lo", type=int, default=0)
     ap.add_argument("--to", dest="hi", type=int, default=10**12)
     a = ap.parse_args()
-    print("| run | forward starts (by reason) | cube from its rho_0 place, m: 10/50/90 % | cube tilt, deg | joints from rho_0, rad | within 1 cm, 10 deg / 2 cm, 20 deg / rho_0-like |")
+    print("| run | forward starts by reason (of them rho_0-like) | cube from its rho_0 place, m: 10/50/90 % | cube tilt, deg | joints from rho_0, rad | within 1 cm, 10 deg / 2 cm, 20 deg / rho_0-like |")
     print("|---|---|---|---|---|---|")
     for run in a.runs:
         st, rho0 = starts(run, a.lo, a.hi)
@@ -81,7 +82,8 @@ def main():
         near = np.mean((pos < 0.01) & (tilt < 10.0))
         nearish = np.mean((pos < 0.02) & (tilt < 20.0))
         like = np.mean((pos < 0.01) & (tilt < 10.0) & (joints < 0.3))
-        why = ", ".join(f"{k} {v}" for k, v in reasons.most_common())
+        like_by = Counter(r for (_, r, _), ok in zip(st, (pos < 0.01) & (tilt < 10.0) & (joints < 0.3)) if ok)
+        why = ", ".join(f"{k} {v} ({like_by[k]})" for k, v in reasons.most_common())
         print(f"| {run} | {len(st)} ({why}) | {q(pos)} | {q(tilt)} | {q(joints)} | {100 * near:.0f} % / {100 * nearish:.0f} % / {100 * like:.1f} % |")
 
 
