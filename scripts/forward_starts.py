@@ -25,6 +25,7 @@ from collections import Counter
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial.transform import Rotation  # installed with scikit-learn (make deps)
 
 JOINTS = slice(0, 24)
 CUBE_POS = slice(54, 57)
@@ -33,9 +34,9 @@ CUBE_QUAT = slice(57, 61)
 
 def tilt_deg(q):
     """Angle between the palm normal (z) and the cube axis nearest to it, in degrees."""
-    w, x, y, z = q / np.linalg.norm(q)
-    # third row of the rotation matrix: the z components of the cube's x, y, z axes
-    row = np.array([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
+    w, x, y, z = q
+    # row 2 of the rotation matrix: the z components of the cube's x, y, z axes (scipy: x, y, z, w)
+    row = Rotation.from_quat([x, y, z, w]).as_matrix()[2]
     return float(np.degrees(np.arccos(np.clip(np.abs(row).max(), 0.0, 1.0))))
 
 

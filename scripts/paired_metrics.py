@@ -16,8 +16,9 @@ reach the step.
 import argparse
 import csv
 import sys
-from math import comb
 from pathlib import Path
+
+from scipy.stats import binomtest  # installed with scikit-learn (make deps)
 
 
 def rows_to(path, at):
@@ -45,12 +46,9 @@ def summary(rows):
 
 
 def sign_test(wins, losses):
-    """Exact two-sided sign test, ties dropped: P(a split at least this uneven | p = 1/2)."""
+    """Exact two-sided sign test, ties dropped (a binomial test of the wins at p = 1/2)."""
     n = wins + losses
-    if n == 0:
-        return 1.0
-    k = min(wins, losses)
-    return min(1.0, 2 * sum(comb(n, i) for i in range(k + 1)) / 2**n)
+    return binomtest(wins, n, 0.5).pvalue if n else 1.0
 
 
 def named(arg):
