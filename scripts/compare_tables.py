@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Per-seed tables of `rsa compare` directories for docs/results.md (issue #15): final and mean
-success, manual resets split into trap falls and the algorithm's own rule, aborts; 5-seed means with
+success, manual resets split into irreversible states (trap falls, counted flips) and the algorithm's own rule, aborts; 5-seed means with
 the sample std; and, paired by seed against a reference algorithm, on how many seeds each method
 needed more resets.
 
@@ -39,7 +39,8 @@ def run_numbers(run):
             aborts += 1
         elif ev == "manual_reset":
             cause = str(e.get("cause", ""))
-            if cause == "irreversible" or (trap_task and in_pit(e.get("state", []))):
+            # "irreversible" or "irreversible:KIND" (flip, trap, ...): the supervisor's reset.
+            if cause.split(":")[0] == "irreversible" or (trap_task and in_pit(e.get("state", []))):
                 falls += 1
             else:
                 rule += 1
@@ -71,7 +72,7 @@ def table(d, ref):
     order = [x for x in ["rsa", "rsa-no-sie", "rsa-no-sf", "lnt", "lnt-mg", "r3l", "r3l-mg"] if x in algos]
     order += [x for x in algos if x not in order]
     print(f"\n### {d}\n")
-    print("| algorithm | runs | final success % | mean success % | manual resets | trap falls | own rule "
+    print("| algorithm | runs | final success % | mean success % | manual resets | irreversible (falls, flips) | own rule "
           "| aborts | per seed (final % / falls + rule) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
     for a in order:
@@ -82,7 +83,7 @@ def table(d, ref):
               f"{fmt(col('falls'))} | {fmt(col('rule'))} | {fmt(col('aborts'))} | {per} |")
     if ref in algos:
         print(f"\nPaired by seed against {ref} (seeds where the method needed more manual resets / more trap "
-              f"falls / reached a higher final success than {ref}):\n")
+              f"resets / reached a higher final success than {ref}):\n")
         r = algos[ref]
         for a in order:
             if a == ref:
@@ -91,7 +92,7 @@ def table(d, ref):
             more = sum(algos[a][k]["resets"] > r[k]["resets"] for k in common)
             falls = sum(algos[a][k]["falls"] > r[k]["falls"] for k in common)
             succ = sum(algos[a][k]["final"] > r[k]["final"] for k in common)
-            print(f"- {a}: more resets on {more}/{len(common)}, more trap falls on {falls}/{len(common)}, "
+            print(f"- {a}: more resets on {more}/{len(common)}, more irreversible resets on {falls}/{len(common)}, "
                   f"higher final success on {succ}/{len(common)}")
 
 
