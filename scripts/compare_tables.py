@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Per-seed tables of `rsa compare` directories for docs/results.md (issue #15): final and mean
-success, manual resets split into irreversible states (trap falls, counted flips) and the algorithm's own rule, aborts; 5-seed means with
-the sample std; and, paired by seed against a reference algorithm, on how many seeds each method
-needed more resets.
+success, manual resets split into irreversible states (trap falls, counted flips) and the
+algorithm's own rule, aborts; 5-seed means with the sample std; and, paired by seed against a
+reference algorithm, on how many seeds each method needed more resets.
 
 A manual reset an algorithm's rule asked for while the agent sat in a pit counts as a trap fall
 (the trainer logs it so since commit 65c7546; for older runs the pit test below reclassifies it).
@@ -28,7 +28,7 @@ def is_point_maze_trap(run):
 def run_numbers(run):
     trap_task = is_point_maze_trap(run)
     rows = list(csv.DictReader(open(run / "metrics.csv")))
-    falls = rule = aborts = 0
+    irreversible = rule = aborts = 0
     for line in open(run / "events.jsonl"):
         try:
             e = json.loads(line)
@@ -41,12 +41,13 @@ def run_numbers(run):
             cause = str(e.get("cause", ""))
             # "irreversible" or "irreversible:KIND" (flip, trap, ...): the supervisor's reset.
             if cause.split(":")[0] == "irreversible" or (trap_task and in_pit(e.get("state", []))):
-                falls += 1
+                irreversible += 1
             else:
                 rule += 1
     final = float(rows[-1]["success_rate"]) * 100
     mean = sum(float(r["success_rate"]) for r in rows) / len(rows) * 100
-    return dict(final=final, mean=mean, falls=falls, rule=rule, resets=falls + rule, aborts=aborts)
+    return dict(final=final, mean=mean, irreversible=irreversible, rule=rule, resets=irreversible + rule,
+                aborts=aborts)
 
 
 def mean_std(v):
@@ -73,14 +74,14 @@ def table(d, ref):
     order += [x for x in algos if x not in order]
     print(f"\n### {d}\n")
     print("| algorithm | runs | final success % | mean success % | manual resets | irreversible (falls, flips) | own rule "
-          "| aborts | per seed (final % / falls + rule) |")
+          "| aborts | per seed (final % / irreversible + rule) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
     for a in order:
         s = algos[a]
-        per = ", ".join(f"{k}: {v['final']:.0f}/{v['falls']}+{v['rule']}" for k, v in sorted(s.items()))
+        per = ", ".join(f"{k}: {v['final']:.0f}/{v['irreversible']}+{v['rule']}" for k, v in sorted(s.items()))
         col = lambda key: [v[key] for v in s.values()]
         print(f"| {a} | {len(s)} | {fmt(col('final'))} | {fmt(col('mean'))} | {fmt(col('resets'))} | "
-              f"{fmt(col('falls'))} | {fmt(col('rule'))} | {fmt(col('aborts'))} | {per} |")
+              f"{fmt(col('irreversible'))} | {fmt(col('rule'))} | {fmt(col('aborts'))} | {per} |")
     if ref in algos:
         print(f"\nPaired by seed against {ref} (seeds where the method needed more manual resets / more trap "
               f"resets / reached a higher final success than {ref}):\n")
@@ -90,9 +91,9 @@ def table(d, ref):
                 continue
             common = sorted(set(r) & set(algos[a]))
             more = sum(algos[a][k]["resets"] > r[k]["resets"] for k in common)
-            falls = sum(algos[a][k]["falls"] > r[k]["falls"] for k in common)
+            irreversible = sum(algos[a][k]["irreversible"] > r[k]["irreversible"] for k in common)
             succ = sum(algos[a][k]["final"] > r[k]["final"] for k in common)
-            print(f"- {a}: more resets on {more}/{len(common)}, more irreversible resets on {falls}/{len(common)}, "
+            print(f"- {a}: more resets on {more}/{len(common)}, more irreversible resets on {irreversible}/{len(common)}, "
                   f"higher final success on {succ}/{len(common)}")
 
 
