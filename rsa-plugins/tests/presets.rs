@@ -10,13 +10,15 @@ const RESOLVED: &str = include_str!("fixtures/resolved-defaults.toml");
 /// holding `marker` (SAC's `actor`, RSA's `sie_hindsight`, the ant's `gear`, HandManipulate's
 /// `cube_palm_position`) gained `field`. They are removed before
 /// comparing, so the fixtures keep recording what main resolved before presets.
-const ADDED_SINCE_FIXTURES: [(&str, &str); 11] = [
+const ADDED_SINCE_FIXTURES: [(&str, &str); 13] = [
     ("actor", "normalize_inputs"),
     ("actor", "input_clip"),
     ("sie_hindsight", "sie_label_aborts"),
     ("sie_hindsight", "sie_hindsight_window"),
     ("sie_hindsight", "goal_exploration"),
     ("sie_hindsight", "episodic_resets"),
+    ("sie_hindsight", "sie_reset_hindsight"),
+    ("sie_hindsight", "sie_random_negatives"),
     ("gear", "pit_drag"),
     ("gear", "pit_joint_drag"),
     ("gear", "flip_is_irreversible"),

@@ -97,6 +97,16 @@ pub struct RsaConfig {
     /// 0 = anywhere in the rest of the rollout). A short window keeps early, meandering rollouts
     /// from calling far goals reachable.
     pub sie_hindsight_window: usize,
+    /// Hindsight pairs `(s_t, m(s_{t'}), 1)`, `t' >= t`, per state of a reset rollout (default: 0;
+    /// our addition, an option). The reset policy's exploration crosses pairs of places the
+    /// curriculum never pairs; that they were crossed within `T_reset` says they are reachable.
+    /// Not for a reset rollout the supervisor had to end. Window as `sie_hindsight_window`.
+    pub sie_reset_hindsight: usize,
+    /// Negative pairs `(s_t, g, 0)` per state of a forward rollout, `g` drawn uniformly from the
+    /// candidate goals `G` (default: 0; our addition, an option): contrastive negative sampling, so
+    /// that a pair of places no rollout ever connected gets the prior "unreachable" instead of
+    /// the model's mean label.
+    pub sie_random_negatives: usize,
     /// Share of a timed-out forward rollout's states, from its start, labelled `e = 0` for `I`
     /// (default: 1.0, the paper's Eq. 3: every state). A state late in a failed rollout had only
     /// the rest of the horizon left, so its failure says little about reaching `g_k` from it
@@ -151,6 +161,8 @@ impl Default for RsaConfig {
             sie_warmup: 500,
             sie_hindsight: 1,
             sie_hindsight_window: 0,
+            sie_reset_hindsight: 0,
+            sie_random_negatives: 0,
             sie_failure_prefix: 1.0,
             sie_label_aborts: true,
             bonus_scale: 1.0,

@@ -77,6 +77,12 @@ struct Cursor {
     /// pairs for `I`).
     #[serde(default)]
     rollout_ag: Vec<f32>,
+    /// States of the running reset rollout and `m(s_{t+1})` after each of its steps (kept only
+    /// with `sie_reset_hindsight`).
+    #[serde(default)]
+    reset_rollout: Vec<f32>,
+    #[serde(default)]
+    reset_rollout_ag: Vec<f32>,
     last: Option<Outcome>,
     /// Running quantile of psi on `B_r` (for the relative `lambda3`).
     psi_ref: Option<f32>,
@@ -151,6 +157,8 @@ impl Rsa {
             env_steps: 0,
             rollout: vec![],
             rollout_ag: vec![],
+            reset_rollout: vec![],
+            reset_rollout_ag: vec![],
             last: None,
             psi_ref: None,
             reset_len: cfg.t_reset,
@@ -333,6 +341,8 @@ impl Agent for Rsa {
                 self.owed.rollouts.push(rollout);
             } else {
                 self.candidates.retract_last();
+                self.cur.reset_rollout.clear();
+                self.cur.reset_rollout_ag.clear();
             }
             self.cur.last = Some(Outcome::Aborted);
         }

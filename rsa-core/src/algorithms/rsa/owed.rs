@@ -87,9 +87,49 @@ impl Rsa {
         let owed = std::mem::take(&mut self.owed);
         if owed.reset_rollout_ended {
             self.pi_r.end_rollout();
+            self.label_reset_rollout();
         }
         for r in &owed.rollouts {
             self.learn_from_rollout(r);
+        }
+    }
+
+    /// The reset rollout that just ended: its hindsight pairs into `B_f` (`sie_reset_hindsight`;
+    /// no Eq. 3 label, it pursued no goal of the forward policy).
+    fn label_reset_rollout(&mut self) {
+        let states = std::mem::take(&mut self.cur.reset_rollout);
+        let achieved = std::mem::take(&mut self.cur.reset_rollout_ag);
+        if self.cfg.sie_reset_hindsight == 0 || states.is_empty() {
+            return;
+        }
+        let r = EndedRollout {
+            states,
+            achieved,
+            goal: self.cur.g_k.clone(),
+            reached: false,
+            labelled: 0,
+            hindsight: true,
+            aborted_by: None,
+        };
+        let (sd, gd) = (self.task.spec.state_dim, self.task.spec.goal_dim);
+        let (k, window) = (self.cfg.sie_reset_hindsight, self.cfg.sie_hindsight_window);
+        r.label(&mut self.b_f, k, window, sd, gd, &mut self.rng);
+    }
+
+    /// `sie_random_negatives` pairs `(s_t, g, 0)` per state, `g` uniform in `G`.
+    fn label_random_negatives(&mut self, states: &[f32]) {
+        let n = self.cfg.sie_random_negatives;
+        if n == 0 || self.candidates.is_empty() {
+            return;
+        }
+        let (sd, gd) = (self.task.spec.state_dim, self.task.spec.goal_dim);
+        let mut goals = Vec::with_capacity(n * gd);
+        for s in states.chunks_exact(sd) {
+            goals.clear();
+            self.candidates.sample_into(n, &mut self.rng, &mut goals);
+            for g in goals.chunks_exact(gd) {
+                self.b_f.push(s, g, 0.0);
+            }
         }
     }
 
@@ -113,6 +153,7 @@ impl Rsa {
         let (sd, gd) = (self.task.spec.state_dim, self.task.spec.goal_dim);
         let (k, window) = (self.cfg.sie_hindsight, self.cfg.sie_hindsight_window);
         r.label(&mut self.b_f, k, window, sd, gd, &mut self.rng);
+        self.label_random_negatives(&r.states);
         self.pi_f.end_rollout();
     }
 }

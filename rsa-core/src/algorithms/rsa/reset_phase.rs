@@ -45,6 +45,10 @@ impl Rsa {
             done: false,
             keep_done: false,
         });
+        if self.cfg.sie_reset_hindsight > 0 {
+            self.cur.reset_rollout.extend_from_slice(&step.obs.state);
+            self.cur.reset_rollout_ag.extend_from_slice(&step.next_obs.achieved_goal);
+        }
         self.cur.t += 1;
         let mut stats = self.pi_r.train_step()?;
         stats.set("charts/reset_reward", f64::from(r_hat));

@@ -413,6 +413,84 @@ fn a_hindsight_window_keeps_hindsight_goals_near_their_state() {
     assert_eq!(ahead.into_iter().collect::<Vec<_>>(), vec![1, 2, 3], "every offset in the window is drawn");
 }
 
+#[test]
+fn reset_hindsight_labels_the_reset_rollouts_the_supervisor_did_not_end() {
+    // Unit: a 3-step reset rollout that ended by Eq. 2 gives k pairs per state, reached later in it.
+    let cfg = RsaConfig { sie_reset_hindsight: 2, ..RsaConfig::default() };
+    let (mut agent, _env) = rsa(cfg, 0.3, 2.0);
+    agent.cur.reset_rollout = vec![0.0, 0.0, 1.0, 0.0, 2.0, 0.0];
+    agent.cur.reset_rollout_ag = vec![1.0, 0.0, 2.0, 0.0, 3.0, 0.0];
+    agent.owed.reset_rollout_ended = true;
+    agent.pay_owed_learning();
+    let b = agent.b_f.window(agent.b_f.len());
+    assert_eq!(b.labels, vec![1.0; 6]);
+    for i in 0..6 {
+        let (s, g) = (&b.states[2 * i..2 * i + 2], &b.goals[2 * i..2 * i + 2]);
+        assert!(g[0] > s[0] && g[0] <= 3.0 && g[1] == 0.0, "({s:?}, {g:?}) is not reached later");
+    }
+    assert!(agent.cur.reset_rollout.is_empty() && agent.cur.reset_rollout_ag.is_empty());
+    // A reset rollout the supervisor ended gives nothing, and nothing of it is left for the next.
+    agent.cur.phase = Phase::Reset;
+    agent.cur.reset_rollout = vec![5.0, 0.0];
+    agent.cur.reset_rollout_ag = vec![6.0, 0.0];
+    let (env, n) = (PointRoom::new(PointRoomConfig::with_corner_trap()).unwrap(), agent.b_f.len());
+    agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
+    assert_eq!(agent.b_f.len(), n);
+    assert!(agent.cur.reset_rollout.is_empty());
+
+    // Driven: with Eq. 3's labels only, every pair's goal is a pursued `g_k`; the option adds two
+    // pairs per reset step (less the rollouts the supervisor ended and the one still running).
+    let mut pairs_off_goal = vec![];
+    for k in [0usize, 2] {
+        let cfg = RsaConfig { sie_hindsight: 0, sie_reset_hindsight: k, ..RsaConfig::default() };
+        let (mut agent, mut env) = rsa(cfg, 0.3, 2.0);
+        agent.on_manual_reset(&env.observe(), &ResetCause::Initial).unwrap();
+        let d = drive_with(&mut agent, &mut env, 3000, Supervisor::Patience(3));
+        let goals: Vec<&Vec<f32>> = d.pursued.iter().collect();
+        let b = agent.b_f.window(agent.b_f.len());
+        let off = b.goals.chunks_exact(2).filter(|g| !goals.iter().any(|p| p.as_slice() == *g)).count();
+        assert!(d.reset_steps > 100, "the reset policy acted {} steps; the test says little", d.reset_steps);
+        pairs_off_goal.push((off, d.reset_steps));
+    }
+    assert_eq!(pairs_off_goal[0].0, 0, "without the option every pair has a pursued goal");
+    let (off, reset_steps) = pairs_off_goal[1];
+    assert!(
+        off as u64 > reset_steps && off as u64 <= 2 * reset_steps,
+        "{off} hindsight pairs from {reset_steps} reset steps"
+    );
+}
+
+#[test]
+fn random_negatives_pair_every_forward_state_with_goals_of_g_labelled_unreachable() {
+    let cfg = RsaConfig { sie_hindsight: 0, sie_random_negatives: 2, ..RsaConfig::default() };
+    let (mut agent, _env) = rsa(cfg, 0.3, 2.0);
+    // With G empty there is nothing to draw from: Eq. 3's labels only.
+    given_rollout(&mut agent, 3);
+    agent.end_forward(Outcome::Reached, None, None);
+    agent.pay_owed_learning();
+    assert_eq!(agent.b_f.len(), 3);
+    let mut rng = stream(5, "g");
+    for g in [[7.0, 1.0], [8.0, 2.0]] {
+        agent.candidates.offer(&g, &mut rng);
+        agent.candidates.confirm_last();
+    }
+    given_rollout(&mut agent, 3);
+    agent.end_forward(Outcome::Reached, None, None);
+    agent.pay_owed_learning();
+    let n = agent.b_f.len();
+    assert_eq!(n, 3 + 3 * (1 + 2));
+    let b = agent.b_f.window(n);
+    let negatives: Vec<(&[f32], &[f32])> = (0..n)
+        .filter(|&i| b.labels[i] == 0.0)
+        .map(|i| (&b.states[2 * i..2 * i + 2], &b.goals[2 * i..2 * i + 2]))
+        .collect();
+    assert_eq!(negatives.len(), 6, "the reached rollout's own labels are positives");
+    for (s, g) in &negatives {
+        assert!(g == &[7.0, 1.0] || g == &[8.0, 2.0], "{g:?} is not in G");
+        assert!(s[1] == 0.0 && s[0] < 3.0, "{s:?} is not a state of the rollout");
+    }
+}
+
 /// A running forward rollout of `len` states `(t, 0)` towards the goal `(9, 9)`, each step
 /// reaching `(t + 1, 0)`.
 fn given_rollout(agent: &mut Rsa, len: usize) {
