@@ -77,12 +77,6 @@ struct Cursor {
     /// pairs for `I`).
     #[serde(default)]
     rollout_ag: Vec<f32>,
-    /// States of the running reset rollout and `m(s_{t+1})` after each of its steps (kept only
-    /// with `sie_reset_hindsight`).
-    #[serde(default)]
-    reset_rollout: Vec<f32>,
-    #[serde(default)]
-    reset_rollout_ag: Vec<f32>,
     last: Option<Outcome>,
     /// Running quantile of psi on `B_r` (for the relative `lambda3`).
     psi_ref: Option<f32>,
@@ -109,6 +103,8 @@ pub struct Rsa {
     candidates: Candidates,
     rng: Rng,
     cur: Cursor,
+    /// The running reset rollout (kept only with `sie_reset_hindsight`).
+    reset_rollout: ResetRollout,
     /// Learning decided by `act`, paid by the next `observe` (empty between steps).
     owed: owed::OwedLearning,
     scratch: training::Scratch,
@@ -134,6 +130,56 @@ struct RsaState {
     /// Visited states buffered for the next explorer update (up to its batch; lost before, so a
     /// resumed run's counts drifted from the uninterrupted run's).
     visited: Vec<f32>,
+    /// Last, so that checkpoints written before it load as [`RsaStateV1`].
+    reset_rollout: ResetRollout,
+}
+
+/// The state of checkpoints written before `sie_reset_hindsight` existed (no `reset_rollout`).
+#[derive(Deserialize)]
+struct RsaStateV1 {
+    #[serde(with = "crate::checkpoint::bytes_b64")]
+    pi_f: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
+    pi_r: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
+    sie: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
+    psi: Vec<u8>,
+    #[serde(with = "crate::checkpoint::bytes_b64")]
+    explorer: Vec<u8>,
+    b_f: LabelledPairs,
+    sf_data: ReplayBuffer,
+    candidates: Candidates,
+    rng: Rng,
+    cur: Cursor,
+    visited: Vec<f32>,
+}
+
+impl From<RsaStateV1> for RsaState {
+    fn from(s: RsaStateV1) -> Self {
+        let RsaStateV1 { pi_f, pi_r, sie, psi, explorer, b_f, sf_data, candidates, rng, cur, visited } = s;
+        Self {
+            pi_f,
+            pi_r,
+            sie,
+            psi,
+            explorer,
+            b_f,
+            sf_data,
+            candidates,
+            rng,
+            cur,
+            visited,
+            reset_rollout: ResetRollout::default(),
+        }
+    }
+}
+
+/// States of the running reset rollout and `m(s_{t+1})` after each of its steps, row-major.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+struct ResetRollout {
+    states: Vec<f32>,
+    achieved: Vec<f32>,
 }
 
 impl Rsa {
@@ -157,8 +203,6 @@ impl Rsa {
             env_steps: 0,
             rollout: vec![],
             rollout_ag: vec![],
-            reset_rollout: vec![],
-            reset_rollout_ag: vec![],
             last: None,
             psi_ref: None,
             reset_len: cfg.t_reset,
@@ -179,6 +223,7 @@ impl Rsa {
             pi_r,
             sf_data,
             cur,
+            reset_rollout: ResetRollout::default(),
             owed: owed::OwedLearning::default(),
         })
     }
@@ -341,8 +386,7 @@ impl Agent for Rsa {
                 self.owed.rollouts.push(rollout);
             } else {
                 self.candidates.retract_last();
-                self.cur.reset_rollout.clear();
-                self.cur.reset_rollout_ag.clear();
+                self.reset_rollout = ResetRollout::default();
             }
             self.cur.last = Some(Outcome::Aborted);
         }
@@ -371,6 +415,7 @@ impl Agent for Rsa {
             rng: self.rng.clone(),
             cur: self.cur.clone(),
             visited: self.scratch.visited.clone(),
+            reset_rollout: self.reset_rollout.clone(),
         })?)
     }
 
@@ -379,7 +424,11 @@ impl Agent for Rsa {
     }
 
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), Error> {
-        let s: RsaState = from_bytes(bytes)?;
+        // Checkpoints from before `sie_reset_hindsight` lack `reset_rollout`: read them as such.
+        let s: RsaState = match from_bytes(bytes) {
+            Ok(s) => s,
+            Err(e) => from_bytes::<RsaStateV1>(bytes).map(RsaState::from).map_err(|_| e)?,
+        };
         self.pi_f.load_state(&s.pi_f)?;
         self.pi_r.load_state(&s.pi_r)?;
         self.sie.load_state(&s.sie)?;
@@ -392,6 +441,7 @@ impl Agent for Rsa {
         self.cur = s.cur;
         self.owed = owed::OwedLearning::default();
         self.scratch.visited = s.visited;
+        self.reset_rollout = s.reset_rollout;
         Ok(())
     }
 }

@@ -97,8 +97,8 @@ impl Rsa {
     /// The reset rollout that just ended: its hindsight pairs into `B_f` (`sie_reset_hindsight`;
     /// no Eq. 3 label, it pursued no goal of the forward policy).
     fn label_reset_rollout(&mut self) {
-        let states = std::mem::take(&mut self.cur.reset_rollout);
-        let achieved = std::mem::take(&mut self.cur.reset_rollout_ag);
+        let states = std::mem::take(&mut self.reset_rollout.states);
+        let achieved = std::mem::take(&mut self.reset_rollout.achieved);
         if self.cfg.sie_reset_hindsight == 0 || states.is_empty() {
             return;
         }

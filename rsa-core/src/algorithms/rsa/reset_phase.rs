@@ -46,8 +46,8 @@ impl Rsa {
             keep_done: false,
         });
         if self.cfg.sie_reset_hindsight > 0 {
-            self.cur.reset_rollout.extend_from_slice(&step.obs.state);
-            self.cur.reset_rollout_ag.extend_from_slice(&step.next_obs.achieved_goal);
+            self.reset_rollout.states.extend_from_slice(&step.obs.state);
+            self.reset_rollout.achieved.extend_from_slice(&step.next_obs.achieved_goal);
         }
         self.cur.t += 1;
         let mut stats = self.pi_r.train_step()?;

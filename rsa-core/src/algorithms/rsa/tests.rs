@@ -297,6 +297,38 @@ fn save_and_load_restore_identical_behaviour() {
 }
 
 #[test]
+fn checkpoints_from_before_reset_hindsight_load_and_mid_reset_rollouts_survive_a_save() {
+    let cfg = || RsaConfig { sf_warmup: 100, sie_reset_hindsight: 1, ..RsaConfig::default() };
+    let (mut a, mut env_a) = rsa(cfg(), 0.3, 0.8);
+    a.on_manual_reset(&env_a.observe(), &ResetCause::Initial).unwrap();
+    // Stop inside a reset rollout, so that its states are part of the saved state.
+    let mut steps = 0;
+    while steps < 700 || a.phase() != Phase::Reset || a.reset_rollout.states.is_empty() {
+        drive(&mut a, &mut env_a, 1);
+        steps += 1;
+        assert!(steps < 5000, "no reset rollout under way after {steps} steps");
+    }
+    let saved = a.save_state().unwrap();
+    let state = env_a.observe().state;
+    let (mut b, mut env_b) = rsa(cfg(), 0.3, 0.8);
+    b.load_state(&saved).unwrap();
+    assert_eq!(b.reset_rollout, a.reset_rollout);
+    env_b.set_state(&state).unwrap();
+    assert_eq!(drive(&mut a, &mut env_a, 300), drive(&mut b, &mut env_b, 300));
+    assert_eq!(a.b_f, b.b_f);
+
+    // The layout before `reset_rollout` was that state without its last field; postcard writes an
+    // empty `ResetRollout` as two zero lengths.
+    let (mut c, _env) = rsa(RsaConfig { sf_warmup: 100, ..RsaConfig::default() }, 0.3, 0.8);
+    c.on_manual_reset(&env_a.observe(), &ResetCause::Initial).unwrap();
+    let now = c.save_state().unwrap();
+    assert_eq!(&now[now.len() - 2..], &[0, 0]);
+    let (mut d, _env) = rsa(RsaConfig { sf_warmup: 100, ..RsaConfig::default() }, 0.3, 0.8);
+    d.load_state(&now[..now.len() - 2]).expect("a checkpoint of the old layout loads");
+    assert_eq!(d.save_state().unwrap(), now);
+}
+
+#[test]
 fn reset_actions_judged_irreversible_get_the_reset_penalty_when_set() {
     // RegionSf: psi = 0 beyond x = 0.6; I = exp(-d / 0.3) > 0.009 in the unit room, so with the
     // band [0, 0.001] nothing is informative and the agent stays in its reset phase; no explorer
@@ -418,8 +450,8 @@ fn reset_hindsight_labels_the_reset_rollouts_the_supervisor_did_not_end() {
     // Unit: a 3-step reset rollout that ended by Eq. 2 gives k pairs per state, reached later in it.
     let cfg = RsaConfig { sie_reset_hindsight: 2, ..RsaConfig::default() };
     let (mut agent, _env) = rsa(cfg, 0.3, 2.0);
-    agent.cur.reset_rollout = vec![0.0, 0.0, 1.0, 0.0, 2.0, 0.0];
-    agent.cur.reset_rollout_ag = vec![1.0, 0.0, 2.0, 0.0, 3.0, 0.0];
+    agent.reset_rollout.states = vec![0.0, 0.0, 1.0, 0.0, 2.0, 0.0];
+    agent.reset_rollout.achieved = vec![1.0, 0.0, 2.0, 0.0, 3.0, 0.0];
     agent.owed.reset_rollout_ended = true;
     agent.pay_owed_learning();
     let b = agent.b_f.window(agent.b_f.len());
@@ -428,15 +460,15 @@ fn reset_hindsight_labels_the_reset_rollouts_the_supervisor_did_not_end() {
         let (s, g) = (&b.states[2 * i..2 * i + 2], &b.goals[2 * i..2 * i + 2]);
         assert!(g[0] > s[0] && g[0] <= 3.0 && g[1] == 0.0, "({s:?}, {g:?}) is not reached later");
     }
-    assert!(agent.cur.reset_rollout.is_empty() && agent.cur.reset_rollout_ag.is_empty());
+    assert!(agent.reset_rollout.states.is_empty() && agent.reset_rollout.achieved.is_empty());
     // A reset rollout the supervisor ended gives nothing, and nothing of it is left for the next.
     agent.cur.phase = Phase::Reset;
-    agent.cur.reset_rollout = vec![5.0, 0.0];
-    agent.cur.reset_rollout_ag = vec![6.0, 0.0];
+    agent.reset_rollout.states = vec![5.0, 0.0];
+    agent.reset_rollout.achieved = vec![6.0, 0.0];
     let (env, n) = (PointRoom::new(PointRoomConfig::with_corner_trap()).unwrap(), agent.b_f.len());
     agent.on_manual_reset(&env.observe(), &ResetCause::Irreversible).unwrap();
     assert_eq!(agent.b_f.len(), n);
-    assert!(agent.cur.reset_rollout.is_empty());
+    assert!(agent.reset_rollout.states.is_empty());
 
     // Driven: with Eq. 3's labels only, every pair's goal is a pursued `g_k`; the option adds two
     // pairs per reset step (less the rollouts the supervisor ended and the one still running).
