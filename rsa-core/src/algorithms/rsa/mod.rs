@@ -110,8 +110,18 @@ pub struct Rsa {
     scratch: training::Scratch,
 }
 
+/// The saved state: the layout of checkpoints written before `sie_reset_hindsight` existed, then
+/// the running reset rollout. Postcard writes a nested struct as its fields in order, so `v1`
+/// costs no bytes and an older checkpoint is exactly an [`RsaStateV1`].
 #[derive(Serialize, Deserialize)]
 struct RsaState {
+    v1: RsaStateV1,
+    reset_rollout: ResetRollout,
+}
+
+/// Everything of the saved state but the running reset rollout.
+#[derive(Serialize, Deserialize)]
+struct RsaStateV1 {
     #[serde(with = "crate::checkpoint::bytes_b64")]
     pi_f: Vec<u8>,
     #[serde(with = "crate::checkpoint::bytes_b64")]
@@ -130,49 +140,6 @@ struct RsaState {
     /// Visited states buffered for the next explorer update (up to its batch; lost before, so a
     /// resumed run's counts drifted from the uninterrupted run's).
     visited: Vec<f32>,
-    /// Last, so that checkpoints written before it load as [`RsaStateV1`].
-    reset_rollout: ResetRollout,
-}
-
-/// The state of checkpoints written before `sie_reset_hindsight` existed (no `reset_rollout`).
-#[derive(Deserialize)]
-struct RsaStateV1 {
-    #[serde(with = "crate::checkpoint::bytes_b64")]
-    pi_f: Vec<u8>,
-    #[serde(with = "crate::checkpoint::bytes_b64")]
-    pi_r: Vec<u8>,
-    #[serde(with = "crate::checkpoint::bytes_b64")]
-    sie: Vec<u8>,
-    #[serde(with = "crate::checkpoint::bytes_b64")]
-    psi: Vec<u8>,
-    #[serde(with = "crate::checkpoint::bytes_b64")]
-    explorer: Vec<u8>,
-    b_f: LabelledPairs,
-    sf_data: ReplayBuffer,
-    candidates: Candidates,
-    rng: Rng,
-    cur: Cursor,
-    visited: Vec<f32>,
-}
-
-impl From<RsaStateV1> for RsaState {
-    fn from(s: RsaStateV1) -> Self {
-        let RsaStateV1 { pi_f, pi_r, sie, psi, explorer, b_f, sf_data, candidates, rng, cur, visited } = s;
-        Self {
-            pi_f,
-            pi_r,
-            sie,
-            psi,
-            explorer,
-            b_f,
-            sf_data,
-            candidates,
-            rng,
-            cur,
-            visited,
-            reset_rollout: ResetRollout::default(),
-        }
-    }
 }
 
 /// States of the running reset rollout and `m(s_{t+1})` after each of its steps, row-major.
@@ -404,17 +371,19 @@ impl Agent for Rsa {
 
     fn save_state(&self) -> Result<Vec<u8>, Error> {
         Ok(to_bytes(&RsaState {
-            pi_f: self.pi_f.save_state()?,
-            pi_r: self.pi_r.save_state()?,
-            sie: self.sie.save_state()?,
-            psi: self.psi.save_state()?,
-            explorer: self.explorer.save_state()?,
-            b_f: self.b_f.clone(),
-            sf_data: self.sf_data.clone(),
-            candidates: self.candidates.clone(),
-            rng: self.rng.clone(),
-            cur: self.cur.clone(),
-            visited: self.scratch.visited.clone(),
+            v1: RsaStateV1 {
+                pi_f: self.pi_f.save_state()?,
+                pi_r: self.pi_r.save_state()?,
+                sie: self.sie.save_state()?,
+                psi: self.psi.save_state()?,
+                explorer: self.explorer.save_state()?,
+                b_f: self.b_f.clone(),
+                sf_data: self.sf_data.clone(),
+                candidates: self.candidates.clone(),
+                rng: self.rng.clone(),
+                cur: self.cur.clone(),
+                visited: self.scratch.visited.clone(),
+            },
             reset_rollout: self.reset_rollout.clone(),
         })?)
     }
@@ -425,9 +394,11 @@ impl Agent for Rsa {
 
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), Error> {
         // Checkpoints from before `sie_reset_hindsight` lack `reset_rollout`: read them as such.
-        let s: RsaState = match from_bytes(bytes) {
+        let RsaState { v1: s, reset_rollout } = match from_bytes(bytes) {
             Ok(s) => s,
-            Err(e) => from_bytes::<RsaStateV1>(bytes).map(RsaState::from).map_err(|_| e)?,
+            Err(e) => from_bytes::<RsaStateV1>(bytes)
+                .map(|v1| RsaState { v1, reset_rollout: ResetRollout::default() })
+                .map_err(|_| e)?,
         };
         self.pi_f.load_state(&s.pi_f)?;
         self.pi_r.load_state(&s.pi_r)?;
@@ -441,7 +412,7 @@ impl Agent for Rsa {
         self.cur = s.cur;
         self.owed = owed::OwedLearning::default();
         self.scratch.visited = s.visited;
-        self.reset_rollout = s.reset_rollout;
+        self.reset_rollout = reset_rollout;
         Ok(())
     }
 }
