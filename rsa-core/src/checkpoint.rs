@@ -15,6 +15,11 @@ pub trait Checkpoint {
 /// Serialises a serde value for [`Checkpoint::save_state`]: postcard, so `f32`/`f64` are written as
 /// their 4/8 little-endian bytes (exact, NaN included) and a `Vec<f32>` as a length and raw floats.
 /// Self-describing serde features (`untagged`, `flatten`, internally tagged enums) are not supported.
+///
+/// The format is not self-describing: fields are read by position, so `#[serde(default)]` does
+/// nothing for a state field, and a field added to a state type breaks every earlier checkpoint
+/// unless the new layout nests the old one and a fallback reads it (as `RsaState` nests
+/// `RsaStateV1`).
 pub fn to_bytes<T: serde::Serialize>(value: &T) -> Result<Vec<u8>, ModelError> {
     postcard::to_stdvec(value).map_err(|e| ModelError::Checkpoint(e.to_string()))
 }

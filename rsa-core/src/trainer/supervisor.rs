@@ -27,7 +27,6 @@ pub struct Supervisor {
     manual_resets: u64,
     by_cause: Vec<(String, u64)>,
     /// Resets by an episodic algorithm's clock ([`ResetCause::EpisodeEnd`]), not manual resets.
-    #[serde(default)]
     episode_resets: u64,
 }
 

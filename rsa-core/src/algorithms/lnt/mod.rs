@@ -51,10 +51,8 @@ struct Cursor {
     out: Outbox,
     /// Privileged ground truth for the step being observed: its next state is irreversible
     /// (the trap term of the reset reward; see `LntConfig::privileged_trap_penalty`).
-    #[serde(default)]
     next_irreversible: bool,
     /// Running quantile of `Q_reset` on the reset buffer (the relative `q_min`).
-    #[serde(default)]
     q_ref: Option<f32>,
 }
 

@@ -14,11 +14,9 @@ pub struct Candidates {
     goals: Vec<f32>,
     seen: u64,
     /// How to take back the most recent offer (see [`Candidates::retract_last`]).
-    #[serde(default)]
     undo: Option<Undo>,
     /// The goal the most recent offer replaced ([`Undo::Replaced`]); a reused buffer, so that an
     /// offer never allocates.
-    #[serde(default)]
     replaced: Vec<f32>,
 }
 

@@ -75,7 +75,6 @@ struct Cursor {
     rollout: Vec<f32>,
     /// Achieved goals `m(s_{t+1})` after each step of the running forward rollout (hindsight
     /// pairs for `I`).
-    #[serde(default)]
     rollout_ag: Vec<f32>,
     last: Option<Outcome>,
     /// Running quantile of psi on `B_r` (for the relative `lambda3`).
