@@ -42,6 +42,19 @@ def read(path, cols):
     return rows, {c: np.array([float(r[c]) for r in rows]) for c in cols}
 
 
+def run_pairs(d, fit_cols):
+    """A run's `rsa diagnose` pairs at its last checkpoint: the estimator's own pairs (columns
+    `fit_cols` of estimator_pairs.csv) and the truth pairs of that step with their (s, g, reached)."""
+    fit_rows, fit = read(d / "estimator_pairs.csv", fit_cols)
+    step = int(fit["env_step"][0])
+    truth_rows, _ = read(d / "reachability_pairs.csv", ["env_step"])
+    truth_rows = [r for r in truth_rows if int(r["env_step"]) == step]
+    s = np.array([[float(r["s0"]), float(r["s1"])] for r in truth_rows])
+    g = np.array([[float(r["g0"]), float(r["g1"])] for r in truth_rows])
+    y = np.array([r["reached"] == "1" for r in truth_rows])
+    return fit_rows, fit, truth_rows, s, g, y
+
+
 def main(runs):
     from sklearn.ensemble import HistGradientBoostingClassifier
     from sklearn.linear_model import LogisticRegression
@@ -54,13 +67,8 @@ def main(runs):
     agg = {c: [] for c in cols}
     for run in map(Path, runs):
         d = run / "diagnose"
-        fit_rows, fit = read(d / "estimator_pairs.csv", ["env_step", "order", "s0", "s1", "g0", "g1", "label"])
+        fit_rows, fit, truth_rows, s, g, y = run_pairs(d, ["env_step", "order", "s0", "s1", "g0", "g1", "label"])
         step = int(fit["env_step"][0])
-        truth_rows, _ = read(d / "reachability_pairs.csv", ["env_step"])
-        truth_rows = [r for r in truth_rows if int(r["env_step"]) == step]
-        s = np.array([[float(r["s0"]), float(r["s1"])] for r in truth_rows])
-        g = np.array([[float(r["g0"]), float(r["g1"])] for r in truth_rows])
-        y = np.array([r["reached"] == "1" for r in truth_rows])
         fs, fg, lab = np.c_[fit["s0"], fit["s1"]], np.c_[fit["g0"], fit["g1"]], fit["label"] > 0.5
         row = {"I": auc([float(r["i"]) for r in truth_rows], y)}
         has_v = all(r.get("v") not in (None, "") for r in truth_rows)

@@ -185,8 +185,12 @@ fn predict_cross_matches_pairwise_predict() {
     let (s, g, y) = maze_pairs(3_000, &mut rng);
     let mut sie = LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0]).init(4, 2, 0).unwrap();
     sie.fit(PairBatch { n: y.len(), states: &s, goals: &g, labels: &y }).unwrap();
-    let (n_s, n_g) = (7, 5);
-    let (states, goals) = (&s[..n_s * 4], &g[..n_g * 2]);
+    assert_cross_is_pairwise(&mut sie, &s[..7 * 4], &g[..5 * 2]);
+}
+
+/// `predict_cross` of point-maze states (4 values) and goals (2) equals `predict` pair by pair.
+fn assert_cross_is_pairwise(sie: &mut LogisticSie, states: &[f32], goals: &[f32]) {
+    let (n_s, n_g) = (states.len() / 4, goals.len() / 2);
     let mut cross = vec![0.0; n_s * n_g];
     sie.predict_cross(states, goals, &mut cross);
     for j in 0..n_g {
@@ -299,4 +303,92 @@ fn refit_every_skips_calls() {
         })
         .collect();
     assert_eq!(refits, vec![1.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+}
+
+/// Pairs of the I-maze's bottom and top rows: a pair within one row and at most one cell apart
+/// is reachable (label 1), a pair across the rows is not (label 0); pairs farther apart along a
+/// row never occur, so the model has no data on them.
+fn row_pairs(n: usize, rng: &mut Rng) -> (Vec<f32>, Vec<f32>, Vec<f32>) {
+    let (mut s, mut g, mut l) = (Vec::new(), Vec::new(), Vec::new());
+    while l.len() < n {
+        let row = |rng: &mut Rng| if rng.random::<bool>() { 0.0 } else { 2.0 };
+        let (ya, yb) = (row(rng) + rng.random::<f32>(), row(rng) + rng.random::<f32>());
+        let (xa, xb) = (rng.random::<f32>() * 5.0, rng.random::<f32>() * 5.0);
+        let same_row = (ya < 1.0) == (yb < 1.0);
+        if same_row && (xa.floor() - xb.floor()).abs() > 1.0 {
+            continue;
+        }
+        s.extend_from_slice(&[xa, ya, 0.0, 0.0]);
+        g.extend_from_slice(&[xb, yb]);
+        l.push(if same_row { 1.0 } else { 0.0 });
+    }
+    (s, g, l)
+}
+
+#[test]
+fn waypoints_carry_reachability_across_pairs_never_seen() {
+    let mut rng = rsa_core::stream(10, "rows");
+    let (s, g, y) = row_pairs(6_000, &mut rng);
+    let base = LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0]);
+    let closed_cfg = LogisticSieConfig { waypoints: 64, ..base.clone() };
+    let (mut direct, mut closed) = (base.init(4, 2, 0).unwrap(), closed_cfg.init(4, 2, 0).unwrap());
+    for sie in [&mut direct, &mut closed] {
+        sie.fit(PairBatch { n: y.len(), states: &s, goals: &g, labels: &y }).unwrap();
+    }
+    assert!(direct.waypoints().is_empty());
+    assert_eq!(closed.waypoints().len(), 64 * 4, "64 waypoints of the fitted states");
+    // Never seen: two cells apart along the bottom row (reachable along it, one cell per leg).
+    let far = ([0.5f32, 0.5, 0.0, 0.0], [2.5f32, 0.5]);
+    // Seen as unreachable: bottom-left to top-left.
+    let across = ([0.5f32, 0.5, 0.0, 0.0], [0.5f32, 2.5]);
+    let predict = |sie: &mut LogisticSie, (st, gl): ([f32; 4], [f32; 2])| {
+        let mut p = [0.0f32];
+        sie.predict(&st, &gl, &mut p);
+        p[0]
+    };
+    let (d_far, c_far) = (predict(&mut direct, far), predict(&mut closed, far));
+    let (d_across, c_across) = (predict(&mut direct, across), predict(&mut closed, across));
+    println!(
+        "far along the row: direct {d_far:.3}, closed {c_far:.3}; across: direct {d_across:.3}, closed {c_across:.3}"
+    );
+    assert!(c_far > 0.8 && c_far > d_far + 0.15, "the closure chains the row: {d_far} -> {c_far}");
+    assert!(c_across < 0.2, "no chain crosses the wall: {c_across}");
+    assert!(c_across >= d_across, "the closure never lowers an estimate");
+    // The cross table agrees with pairwise prediction under the closure too.
+    assert_cross_is_pairwise(&mut closed, &s[..6 * 4], &g[..4 * 2]);
+    // Checkpoints keep the waypoints; a checkpoint without them (the layout before the closure)
+    // loads as an estimator without a closure.
+    let bytes = closed.save_state().unwrap();
+    let mut restored = closed_cfg.init(4, 2, 0).unwrap();
+    restored.load_state(&bytes).unwrap();
+    assert_eq!(restored.waypoints(), closed.waypoints());
+    assert_eq!(predict(&mut restored, far), c_far);
+    let mut too_small = LogisticSieConfig { waypoints: 8, ..base.clone() }.init(4, 2, 0).unwrap();
+    assert!(matches!(too_small.load_state(&bytes), Err(ModelError::Checkpoint(_))));
+    // The layout before the closure is the state alone: this build's bytes of an estimator without
+    // waypoints, less the empty waypoint list's one length byte.
+    let saved = direct.save_state().unwrap();
+    let old_layout = &saved[..saved.len() - 1];
+    let mut from_old = closed_cfg.init(4, 2, 0).unwrap();
+    from_old.load_state(old_layout).unwrap();
+    assert!(from_old.waypoints().is_empty());
+    assert_eq!(predict(&mut from_old, far), d_far);
+}
+
+#[test]
+fn waypoints_need_pair_features_and_a_power_of_at_least_one() {
+    let joint = LogisticSieConfig {
+        features: FeatureMapConfig::Identity(IdentityConfig { bias: true }),
+        waypoints: 16,
+        ..LogisticSieConfig::default()
+    };
+    let err = joint.init(3, 1, 0).unwrap_err().to_string();
+    assert!(err.contains("waypoints") && err.contains("pair"), "{err}");
+    let power = LogisticSieConfig {
+        waypoints: 16,
+        waypoint_power: 0.5,
+        ..LogisticSieConfig::default().with_goal_box(&[0.0, 0.0], &[5.0, 3.0])
+    };
+    let err = power.init(4, 2, 0).unwrap_err().to_string();
+    assert!(err.contains("waypoint_power"), "{err}");
 }

@@ -8,9 +8,9 @@ const RESOLVED: &str = include_str!("fixtures/resolved-defaults.toml");
 
 /// Fields added to a config type after the fixtures were recorded, as `(marker, field)`: a table
 /// holding `marker` (SAC's `actor`, RSA's `sie_hindsight`, the ant's `gear`, HandManipulate's
-/// `cube_palm_position`) gained `field`. They are removed before
+/// `cube_palm_position`, the logistic SIE's `class_balance`) gained `field`. They are removed before
 /// comparing, so the fixtures keep recording what main resolved before presets.
-const ADDED_SINCE_FIXTURES: [(&str, &str); 13] = [
+const ADDED_SINCE_FIXTURES: [(&str, &str); 15] = [
     ("actor", "normalize_inputs"),
     ("actor", "input_clip"),
     ("sie_hindsight", "sie_label_aborts"),
@@ -24,6 +24,8 @@ const ADDED_SINCE_FIXTURES: [(&str, &str); 13] = [
     ("gear", "flip_is_irreversible"),
     ("cube_palm_position", "cube_contact_stiffness"),
     ("cube_palm_position", "cube_contact_damping"),
+    ("class_balance", "waypoints"),
+    ("class_balance", "waypoint_power"),
 ];
 
 /// `table` without the fields of [`ADDED_SINCE_FIXTURES`], at every depth.

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::irls::irls;
 use super::util::{Scratch, check_finite, f64_bits, gather, sigmoid};
+use super::waypoint_closure::{close_cross, close_paired, pick_waypoints, waypoint_goals};
 use super::{FeatureMapConfig, LogisticSieConfig, PairFeatures};
 
 /// Rows mapped per chunk in `predict` (bounds the feature scratch).
@@ -39,6 +40,15 @@ struct SieState {
     refits: u64,
 }
 
+/// What a checkpoint holds: the learnt state and the closure's waypoints. A checkpoint written
+/// before the closure existed is exactly a [`SieState`] (postcard has no defaults), and loads as
+/// one without waypoints.
+#[derive(Serialize, Deserialize)]
+struct SavedSie {
+    state: SieState,
+    waypoints: Vec<f32>,
+}
+
 /// L2-regularised logistic regression on fixed pair features, refitted by Newton/IRLS (Cholesky
 /// of the Hessian, warm-started from the last fit) on the most recent window of pairs.
 #[derive(Clone)]
@@ -48,6 +58,12 @@ pub struct LogisticSie {
     goal_dim: usize,
     features: SieFeatures,
     state: SieState,
+    /// The closure's waypoints (`config.waypoints` states of the last refit's window, row-major)
+    /// and their goal side `m(w)`; empty without a closure.
+    waypoints: Vec<f32>,
+    waypoint_goals: Vec<f32>,
+    to_waypoints: Scratch<f32>,
+    from_waypoints: Scratch<f32>,
     input: Scratch<f32>,
     feats: Scratch<f32>,
     cross: Scratch<f32>,
@@ -85,6 +101,10 @@ impl LogisticSie {
             goal_dim,
             features,
             state: SieState { beta: vec![0.0; d], fit_calls: 0, refits: 0 },
+            waypoints: vec![],
+            waypoint_goals: vec![],
+            to_waypoints: Scratch::default(),
+            from_waypoints: Scratch::default(),
             input: Scratch::default(),
             feats: Scratch::default(),
             cross: Scratch::default(),
@@ -118,6 +138,62 @@ impl LogisticSie {
     pub fn set_weights(&mut self, beta: &[f64]) {
         assert_eq!(beta.len(), self.state.beta.len(), "set_weights: length must be feature_dim");
         self.state.beta.copy_from_slice(beta);
+    }
+
+    /// The closure's waypoints, `n_w x state_dim` row-major (empty without `config.waypoints`
+    /// or before the first refit).
+    pub fn waypoints(&self) -> &[f32] {
+        &self.waypoints
+    }
+
+    /// Chooses the waypoints from the states of a fitted window (pair features only, as the
+    /// config's validation ensures).
+    fn set_waypoints(&mut self, states: &[f32]) {
+        let SieFeatures::Pair(p) = &self.features else { return };
+        pick_waypoints(states, self.state_dim, self.config.waypoints, &mut self.waypoints);
+        waypoint_goals(&self.waypoints, self.state_dim, p.state_indices(), &mut self.waypoint_goals);
+    }
+
+    /// `I(s_i, g_j)` of the model alone, `out[j * n_s + i]`.
+    fn direct_cross(&mut self, states: &[f32], goals: &[f32], out: &mut [f32]) {
+        let (sd, gd) = (self.state_dim, self.goal_dim);
+        let (n_s, n_g) = (states.len() / sd, goals.len() / gd);
+        assert_eq!(out.len(), n_s * n_g, "predict_cross: out must be n_g x n_s");
+        let mut z = std::mem::take(&mut self.scores);
+        let zs = z.get(n_s * n_g);
+        match &self.features {
+            SieFeatures::Pair(p) => p.cross_scores(states, goals, &self.state.beta, &mut self.cross.0, zs),
+            SieFeatures::Joint(_) => {
+                // One goal at a time: repeat it against every state.
+                let mut g_rep = std::mem::take(&mut self.cross);
+                let g = g_rep.get(n_s * gd);
+                for j in 0..n_g {
+                    for i in 0..n_s {
+                        g[i * gd..(i + 1) * gd].copy_from_slice(&goals[j * gd..(j + 1) * gd]);
+                    }
+                    self.logits(states, g, &mut zs[j * n_s..(j + 1) * n_s]);
+                }
+                self.cross = g_rep;
+            }
+        }
+        for (o, &v) in out.iter_mut().zip(zs.iter()) {
+            *o = sigmoid(v) as f32;
+        }
+        self.scores = z;
+    }
+
+    /// The model's estimates to and from every waypoint: `I(s_i, w_k)` at `[k * n_s + i]` and
+    /// `I(w_k, g_j)` at `[j * n_w + k]`, in the two scratch tables; returns `n_w`.
+    fn legs(&mut self, states: &[f32], goals: &[f32]) -> usize {
+        let n_w = self.waypoints.len() / self.state_dim;
+        let (n_s, n_g) = (states.len() / self.state_dim, goals.len() / self.goal_dim);
+        let (ws, wg) = (std::mem::take(&mut self.waypoints), std::mem::take(&mut self.waypoint_goals));
+        let (mut to, mut from) =
+            (std::mem::take(&mut self.to_waypoints), std::mem::take(&mut self.from_waypoints));
+        self.direct_cross(states, &wg, to.get(n_w * n_s));
+        self.direct_cross(&ws, goals, from.get(n_g * n_w));
+        (self.waypoints, self.waypoint_goals, self.to_waypoints, self.from_waypoints) = (ws, wg, to, from);
+        n_w
     }
 
     /// Maps `n` pairs to features.
@@ -166,10 +242,24 @@ impl LogisticSie {
 
 impl Checkpoint for LogisticSie {
     fn save_state(&self) -> Result<Vec<u8>, ModelError> {
-        rsa_core::to_bytes(&self.state)
+        rsa_core::to_bytes(&SavedSie { state: self.state.clone(), waypoints: self.waypoints.clone() })
     }
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let s: SieState = rsa_core::from_bytes(bytes)?;
+        // Checkpoints from before the closure hold the state alone.
+        let SavedSie { state: s, waypoints } = match rsa_core::from_bytes(bytes) {
+            Ok(saved) => saved,
+            Err(e) => rsa_core::from_bytes::<SieState>(bytes)
+                .map(|state| SavedSie { state, waypoints: vec![] })
+                .map_err(|_| e)?,
+        };
+        if waypoints.len() % self.state_dim != 0 || waypoints.len() / self.state_dim > self.config.waypoints {
+            return Err(ModelError::Checkpoint(format!(
+                "LogisticSie: checkpoint has {} waypoint values, this model takes at most {} waypoints of {} values",
+                waypoints.len(),
+                self.config.waypoints,
+                self.state_dim
+            )));
+        }
         if s.beta.len() != self.state.beta.len() {
             return Err(ModelError::Checkpoint(format!(
                 "LogisticSie: checkpoint has {} weights, this model has {} features",
@@ -178,6 +268,10 @@ impl Checkpoint for LogisticSie {
             )));
         }
         self.state = s;
+        if let SieFeatures::Pair(p) = &self.features {
+            waypoint_goals(&waypoints, self.state_dim, p.state_indices(), &mut self.waypoint_goals);
+        }
+        self.waypoints = waypoints;
         Ok(())
     }
 }
@@ -200,6 +294,11 @@ impl ReachabilityEstimator for LogisticSie {
             *o = sigmoid(v) as f32;
         }
         self.scores = z;
+        if !self.waypoints.is_empty() {
+            let (n, n_w) = (out.len(), self.legs(states, goals));
+            let (to, from) = (&self.to_waypoints.0[..n_w * n], &self.from_waypoints.0[..n * n_w]);
+            close_paired(out, to, from, n_w, self.config.waypoint_power as f32);
+        }
     }
 
     fn fit(&mut self, data: PairBatch<'_>) -> Result<Stats, ModelError> {
@@ -246,6 +345,9 @@ impl ReachabilityEstimator for LogisticSie {
         self.design = design;
         let report = report?;
         self.state.refits += 1;
+        if self.config.waypoints > 0 {
+            self.set_waypoints(data.states);
+        }
         Ok(Stats::new()
             .with("charts/sie_refit", 1.0)
             .with("losses/sie_bce", report.mean_bce)
@@ -261,29 +363,12 @@ impl ReachabilityEstimator for LogisticSie {
 
     #[track_caller]
     fn predict_cross(&mut self, states: &[f32], goals: &[f32], out: &mut [f32]) {
-        let (sd, gd) = (self.state_dim, self.goal_dim);
-        let (n_s, n_g) = (states.len() / sd, goals.len() / gd);
-        assert_eq!(out.len(), n_s * n_g, "predict_cross: out must be n_g x n_s");
-        let mut z = std::mem::take(&mut self.scores);
-        let zs = z.get(n_s * n_g);
-        match &self.features {
-            SieFeatures::Pair(p) => p.cross_scores(states, goals, &self.state.beta, &mut self.cross.0, zs),
-            SieFeatures::Joint(_) => {
-                // One goal at a time: repeat it against every state.
-                let mut g_rep = std::mem::take(&mut self.cross);
-                let g = g_rep.get(n_s * gd);
-                for j in 0..n_g {
-                    for i in 0..n_s {
-                        g[i * gd..(i + 1) * gd].copy_from_slice(&goals[j * gd..(j + 1) * gd]);
-                    }
-                    self.logits(states, g, &mut zs[j * n_s..(j + 1) * n_s]);
-                }
-                self.cross = g_rep;
-            }
+        self.direct_cross(states, goals, out);
+        if !self.waypoints.is_empty() {
+            let n_w = self.legs(states, goals);
+            let (n_s, n_g) = (states.len() / self.state_dim, goals.len() / self.goal_dim);
+            let (to, from) = (&self.to_waypoints.0[..n_w * n_s], &self.from_waypoints.0[..n_g * n_w]);
+            close_cross(out, to, from, n_s, n_w, self.config.waypoint_power as f32);
         }
-        for (o, &v) in out.iter_mut().zip(zs.iter()) {
-            *o = sigmoid(v) as f32;
-        }
-        self.scores = z;
     }
 }

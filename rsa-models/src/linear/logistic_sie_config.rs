@@ -6,6 +6,9 @@ use serde::{Deserialize, Serialize};
 use super::util::invalid;
 use super::{FeatureMapConfig, LogisticSie, PairConfig};
 
+/// Most waypoints a closure may use (each scored pair costs two estimates per waypoint).
+pub const MAX_WAYPOINTS: usize = 4096;
+
 /// Parameters of [`LogisticSie`]. The defaults suit the point maze: `[x, y, vx, vy]` states, 2-D
 /// goals, RBF features of `m(s) = (x, y)` and of `g` on the 5 x 3 cell grid plus their products
 /// (256 features), so reachability can differ per (cell, cell) pair as the walls demand.
@@ -28,6 +31,12 @@ pub struct LogisticSieConfig {
     pub window: usize,
     /// Refit on every `refit_every`-th call of `fit`, skipping the others cheaply (default: 1).
     pub refit_every: usize,
+    /// Waypoints of the one-hop closure `I(s, g) = max(I(s, g), max_k (I(s, w_k) I(w_k, g))^p)`:
+    /// this many states of the fitted window, spread evenly over it and chosen anew at every refit
+    /// (default: 0, no closure; needs `pair` features, whose `m(s)` gives a waypoint's goal side).
+    pub waypoints: usize,
+    /// The hop's exponent `p` (default: 1.0, the product of the two legs; larger charges a hop more).
+    pub waypoint_power: f64,
 }
 
 impl Default for LogisticSieConfig {
@@ -40,6 +49,8 @@ impl Default for LogisticSieConfig {
             class_balance: false,
             window: 50_000,
             refit_every: 1,
+            waypoints: 0,
+            waypoint_power: 1.0,
         }
     }
 }
@@ -71,6 +82,23 @@ impl LogisticSieConfig {
         }
         if self.refit_every == 0 {
             return Err(invalid("refit_every", 0, "at least 1 (1 = refit on every call)"));
+        }
+        if self.waypoints > 0 && !matches!(self.features, FeatureMapConfig::Pair(_)) {
+            return Err(invalid(
+                "waypoints",
+                self.waypoints,
+                "0 unless features.kind = \"pair\" (a waypoint's goal side is its m(s), which only pair features define)",
+            ));
+        }
+        if self.waypoints > MAX_WAYPOINTS {
+            return Err(invalid("waypoints", self.waypoints, &format!("at most {MAX_WAYPOINTS}")));
+        }
+        if !(self.waypoint_power.is_finite() && self.waypoint_power >= 1.0) {
+            return Err(invalid(
+                "waypoint_power",
+                self.waypoint_power,
+                "a finite number >= 1 (1 = the plain product)",
+            ));
         }
         Ok(())
     }

@@ -20,6 +20,7 @@ mod random_fourier;
 mod rbf_grid;
 mod selected;
 mod util;
+mod waypoint_closure;
 
 pub use blocks::{Block, Blocks};
 pub use feature_map_config::{

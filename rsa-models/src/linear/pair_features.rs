@@ -71,6 +71,10 @@ impl PairFeatures {
         Self { state_dim, goal_dim, state_indices, base, difference, bias, marginals, product }
     }
 
+    /// The indices of `m(s)` in the state: `m(s) = s[state_indices]`.
+    pub fn state_indices(&self) -> &[usize] {
+        &self.state_indices
+    }
     /// State length.
     pub fn state_dim(&self) -> usize {
         self.state_dim
