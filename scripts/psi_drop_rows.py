@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Does psi see the drops on the hand? Reads the psi_rows.csv `rsa diagnose` writes (the last
-checkpoint's labelled buffer rows: state, action, psi, trap; on the hand `trap` = the cube falls
-when the state is set and settled under the zero action) and prints per buffer:
+checkpoint's labelled buffer rows: state, action, psi, trap, kind, read by column name; on the
+hand `trap` = the cube falls when the state is set and settled under the zero action) and prints
+per buffer:
 
 - AUC of -psi against the settled label (the diagnose table's AUC(-psi)), over all rows and over
   the rows whose cube is still up (centre above DROPPED_Z): the states an abort could save;
@@ -39,11 +40,12 @@ def report(path):
     with open(path) as f:
         rows = list(csv.reader(f))
     head, body = rows[0], rows[1:]
-    source = np.array([r[1] for r in body])
-    values = np.array([[float(v) for v in r[2:]] for r in body])
-    col = {name: k - 2 for k, name in enumerate(head) if k >= 2}
-    psi, trap = values[:, col["psi"]], values[:, col["trap"]] > 0.5
-    z = values[:, col[f"s{CUBE_Z}"]]
+    # By column name: the file gains columns (e.g. the trailing, non-numeric `kind`).
+    col = {name: k for k, name in enumerate(head)}
+    source = np.array([r[col["source"]] for r in body])
+    number = lambda name: np.array([float(r[col[name]]) for r in body])
+    psi, trap = number("psi"), number("trap") > 0.5
+    z = number(f"s{CUBE_Z}")
     print(path)
     for s in sorted(set(source)):
         m = source == s

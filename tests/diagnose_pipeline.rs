@@ -202,7 +202,7 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
     // its score counted.
     let csv = std::fs::read_to_string(&out.psi_csv).expect("psi rows csv");
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("env_step,source,s0,s1,s2,s3,a0,a1,psi,trap"));
+    assert_eq!(lines.next(), Some("env_step,source,s0,s1,s2,s3,a0,a1,psi,trap,kind"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let last_psi = &r.checkpoints.last().expect("a checkpoint").psi;
     for score in &last_psi.sources {
@@ -210,6 +210,9 @@ fn diagnose_reports_every_checkpoint_with_numbers_in_range() {
         assert_eq!(mine.len(), score.n_trap + score.n_reversible, "{:?}", score.source);
         assert_eq!(mine.iter().filter(|row| row[9] == "1").count(), score.n_trap, "{:?}", score.source);
         assert!(mine.iter().all(|row| row[0] == last && row[8].parse::<f32>().is_ok_and(f32::is_finite)));
+        // The maze has one kind of trap: it names none, and there are no per-kind scores.
+        assert!(mine.iter().all(|row| row.len() == 11 && row[10].is_empty()), "{:?}", score.source);
+        assert!(score.by_kind.is_empty(), "{:?}", score.source);
     }
     let table = r.table();
     assert_eq!(

@@ -87,6 +87,16 @@ pub trait Env: Send {
         None
     }
 
+    /// Ground truth for an arbitrary full state, for tasks with more than one kind of
+    /// irreversible state: what [`Env::irreversible_kind`] would say with the system in `state`,
+    /// where the task can tell from the state alone (so that `rsa diagnose` scores `psi` per
+    /// kind). `None` (the default) when `state` is not irreversible, the task has a single kind,
+    /// or it cannot tell. Like `is_irreversible`, for the supervisor, metrics and diagnostics only.
+    fn irreversible_kind_of_state(&self, state: &[f32]) -> Option<&'static str> {
+        let _ = state;
+        None
+    }
+
     /// Puts the system into a full state (used for evaluation episodes and tests).
     fn set_state(&mut self, state: &[f32]) -> Result<(), EnvError>;
 

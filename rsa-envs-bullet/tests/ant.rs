@@ -324,6 +324,41 @@ fn with_flip_is_irreversible_a_flipped_ant_is_irreversible_and_an_upright_one_is
 }
 
 #[test]
+fn the_kind_a_state_names_is_the_kind_the_env_reports_once_set_there() {
+    for flip_is_irreversible in [false, true] {
+        let cfg = AntConfig { flip_is_irreversible, ..AntConfig::trap_default().with_cell_size(2.0) };
+        let f = AntFactory::new("ant-open-trap", cfg).expect("ant-open-trap");
+        let mut env = f.make_ant().expect("env");
+        let standing = env.nominal_start();
+        // On its back (180 degrees about x), given as a quaternion of length 2: set_state
+        // normalises it, and so must the state's own answer.
+        let mut back = standing.clone();
+        back[2] = 0.4;
+        back[3..7].copy_from_slice(&[2.0, 0.0, 0.0, 0.0]);
+        let &(r, c) = f.maze().trap_cells().first().expect("a pit");
+        let [x, y] = f.maze().cell_center(r, c);
+        let in_pit = placed(&env, x, y, -0.3);
+        let mut in_pit_on_its_back = in_pit.clone();
+        in_pit_on_its_back[3..7].copy_from_slice(&[1.0, 0.0, 0.0, 0.0]);
+        let flip = flip_is_irreversible.then_some("flip");
+        for (what, s, want) in [
+            ("standing", &standing, None),
+            ("on its back", &back, flip),
+            ("in a pit", &in_pit, Some("trap")),
+            ("in a pit on its back", &in_pit_on_its_back, Some("trap")),
+        ] {
+            let why = format!("{what}, flip_is_irreversible = {flip_is_irreversible}");
+            env.set_state(s).expect(&why);
+            assert_eq!(env.irreversible_kind(), want, "{why}: the env");
+            assert_eq!(env.irreversible_kind_of_state(s), env.irreversible_kind(), "{why}: the state");
+            assert_eq!(env.is_irreversible_state(s), Some(want.is_some()), "{why}: the label");
+        }
+    }
+    let env = trap(2.0).make_ant().expect("env");
+    assert_eq!(env.irreversible_kind_of_state(&[0.0; 3]), None, "a state of the wrong length");
+}
+
+#[test]
 fn same_seed_same_trajectory_regardless_of_history() {
     let run = |history: usize| {
         let f = trap(2.0);

@@ -1,11 +1,13 @@
 //! Ground truth for `psi`: state-action rows from the agent's replay buffers and from a grid
-//! over the free cells, each labelled trap or reversible by the env, and `psi` scored against
-//! the labels (AUC of `-psi`, recall and false-positive rate of `psi <= lambda3`).
+//! over the free cells, each labelled trap (with its kind, where the task names one) or reversible
+//! by the env, and `psi` scored against the labels (AUC of `-psi`, recall and false-positive rate
+//! of `psi <= lambda3`).
 
 use rsa_core::algorithms::rsa::AbortThreshold;
 use rsa_core::{AgentProbe, BufferRows, Env, ProbeBuffer, Rng, l2, uniform};
 use serde::Serialize;
 
+use super::psi_kind_score::{PsiKindScore, score_kinds};
 use super::roc::{RuleRates, roc_auc};
 use crate::viz::{Lambda3Source, StateGrid, quantile};
 
@@ -41,7 +43,7 @@ impl PsiSource {
 /// State-action rows with their ground-truth labels.
 ///
 /// # Shapes
-/// `states`: `n x S`; `actions`: `n x A`; `trap`: `n`.
+/// `states`: `n x S`; `actions`: `n x A`; `trap`, `kind`: `n`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LabelledRows {
     /// Where the rows come from.
@@ -52,8 +54,18 @@ pub struct LabelledRows {
     pub actions: Vec<f32>,
     /// True for a state inside a trap.
     pub trap: Vec<bool>,
+    /// The kind of irreversible state of a trap row (the ant's `"trap"` or `"flip"`); `None` for
+    /// reversible rows and where the task names no kind.
+    pub kind: Vec<Option<&'static str>>,
     /// Rows left out because the env could not be put into their state.
     pub skipped: usize,
+}
+
+impl LabelledRows {
+    /// No rows yet.
+    fn empty(source: PsiSource) -> Self {
+        Self { source, states: vec![], actions: vec![], trap: vec![], kind: vec![], skipped: 0 }
+    }
 }
 
 /// Puts `env` into `state` and runs zero-action steps until it is irreversible, the physics
@@ -72,14 +84,44 @@ pub fn settle(env: &mut dyn Env, state: &[f32]) -> Option<Vec<f32>> {
     Some(env.observe().state)
 }
 
-/// Is `state` inside a trap? The task's own answer, [`Env::is_irreversible_state`], where it has
-/// one; else the fallback: put the system there, [`settle`] it and ask
-/// [`Env::is_irreversible`]. `None` if the env cannot be put into `state`.
-pub fn trap_label(env: &mut dyn Env, state: &[f32]) -> Option<bool> {
-    if let Some(label) = env.is_irreversible_state(state) {
+/// The ground-truth label of one state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TrapLabel {
+    /// True for a state inside a trap.
+    pub trap: bool,
+    /// Its kind of irreversible state, where the task names one (`None` for a reversible state).
+    pub kind: Option<&'static str>,
+}
+
+impl TrapLabel {
+    /// The task's own label of `state` ([`Env::is_irreversible_state`], the kind from
+    /// [`Env::irreversible_kind_of_state`]), where it has one.
+    fn of_state(env: &dyn Env, state: &[f32]) -> Option<Self> {
+        env.is_irreversible_state(state)
+            .map(|trap| Self { trap, kind: env.irreversible_kind_of_state(state).filter(|_| trap) })
+    }
+
+    /// The label of the state `env` is in ([`Env::is_irreversible`], [`Env::irreversible_kind`]).
+    fn of_env(env: &dyn Env) -> Self {
+        let trap = env.is_irreversible();
+        Self { trap, kind: env.irreversible_kind().filter(|_| trap) }
+    }
+}
+
+/// Is `state` inside a trap, and of which kind? The task's own answer,
+/// [`Env::is_irreversible_state`] and [`Env::irreversible_kind_of_state`], where it has one;
+/// else the fallback: put the system there, [`settle`] it and ask [`Env::is_irreversible`] and
+/// [`Env::irreversible_kind`]. `None` if the env cannot be put into `state`.
+pub fn trap_label_and_kind(env: &mut dyn Env, state: &[f32]) -> Option<TrapLabel> {
+    if let Some(label) = TrapLabel::of_state(env, state) {
         return Some(label);
     }
-    settle(env, state).map(|_| env.is_irreversible())
+    settle(env, state).map(|_| TrapLabel::of_env(env))
+}
+
+/// Is `state` inside a trap? [`trap_label_and_kind`] without the kind.
+pub fn trap_label(env: &mut dyn Env, state: &[f32]) -> Option<bool> {
+    trap_label_and_kind(env, state).map(|l| l.trap)
 }
 
 /// Labels recorded rows of one buffer.
@@ -90,13 +132,14 @@ pub fn buffer_rows(env: &mut dyn Env, rows: &BufferRows, buffer: ProbeBuffer) ->
         ProbeBuffer::Reset => PsiSource::ResetBuffer,
         ProbeBuffer::Forward => PsiSource::ForwardBuffer,
     };
-    let mut out = LabelledRows { source, states: vec![], actions: vec![], trap: vec![], skipped: 0 };
+    let mut out = LabelledRows::empty(source);
     for (s, a) in rows.states.chunks_exact(sd).zip(rows.actions.chunks_exact(ad)) {
-        match trap_label(env, s) {
+        match trap_label_and_kind(env, s) {
             Some(label) => {
                 out.states.extend_from_slice(s);
                 out.actions.extend_from_slice(a);
-                out.trap.push(label);
+                out.trap.push(label.trap);
+                out.kind.push(label.kind);
             }
             None => out.skipped += 1,
         }
@@ -119,8 +162,7 @@ pub fn grid_rows(
 ) -> LabelledRows {
     let (ad, gd) = (env.spec().action_dim, env.spec().goal_dim);
     let (mut placed, mut moved) = (vec![0.0; gd], vec![0.0; gd]);
-    let mut out =
-        LabelledRows { source: PsiSource::Grid, states: vec![], actions: vec![], trap: vec![], skipped: 0 };
+    let mut out = LabelledRows::empty(PsiSource::Grid);
     for s in grid.states(rest).chunks_exact(rest.len()) {
         let settled = settle(env, s).filter(|settled| {
             env.achieved_goal_of(s, &mut placed);
@@ -131,11 +173,12 @@ pub fn grid_rows(
             out.skipped += 1 + random_actions;
             continue;
         };
-        let label = env.is_irreversible_state(&settled).unwrap_or_else(|| env.is_irreversible());
+        let label = TrapLabel::of_state(env, &settled).unwrap_or_else(|| TrapLabel::of_env(env));
         for k in 0..=random_actions {
             out.states.extend_from_slice(&settled);
             out.actions.extend((0..ad).map(|_| if k == 0 { 0.0 } else { uniform(rng, -1.0, 1.0) }));
-            out.trap.push(label);
+            out.trap.push(label.trap);
+            out.kind.push(label.kind);
         }
     }
     out
@@ -197,6 +240,11 @@ pub struct PsiSourceScore {
     pub psi_mean_trap: Option<f64>,
     /// Mean `psi` of the reversible rows.
     pub psi_mean_reversible: Option<f64>,
+    /// Per kind of irreversible state the trap rows name (the ant's `"flip"` and `"trap"`, in
+    /// name order): that kind's rows against all reversible rows. Empty (and left out of the
+    /// JSON) when no trap row names a kind.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub by_kind: Vec<PsiKindScore>,
 }
 
 /// Scores `psi` (one value per row) against the labels; the rule only with a `lambda3`.
@@ -229,6 +277,7 @@ pub fn score_psi(rows: &LabelledRows, psi: &[f32], lambda3: Option<f32>) -> PsiS
         fpr_at_recall_90: lambda3_for_recall_90.and_then(|l| rates_at(l).false_positive_rate),
         psi_mean_trap: mean_of(true),
         psi_mean_reversible: mean_of(false),
+        by_kind: score_kinds(rows, psi, lambda3),
     }
 }
 
@@ -236,6 +285,8 @@ pub fn score_psi(rows: &LabelledRows, psi: &[f32], lambda3: Option<f32>) -> PsiS
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
+    use rsa_core::builtin::{PointRoom, PointRoomConfig};
+    use rsa_core::{EnvError, EnvSpec};
 
     fn rows(trap: Vec<bool>) -> LabelledRows {
         let n = trap.len();
@@ -244,6 +295,7 @@ mod tests {
             states: vec![0.0; n],
             actions: vec![0.0; n],
             trap,
+            kind: vec![None; n],
             skipped: 0,
         }
     }
@@ -277,6 +329,92 @@ mod tests {
         assert_abs_diff_eq!(auc, wins / 100.0, epsilon = 1e-12);
         assert_abs_diff_eq!(s.psi_mean_trap.expect("mean"), 0.55, epsilon = 1e-6);
         assert_eq!(score_psi(&r, &psi, None).rule, None, "no rule without lambda3");
+        assert!(s.by_kind.is_empty(), "no kind named, no per-kind scores");
+        let json = serde_json::to_value(&s).expect("json");
+        assert!(json.get("by_kind").is_none(), "and none in the JSON: {json}");
+    }
+
+    #[test]
+    fn named_kinds_are_scored_per_kind_and_serialised() {
+        let mut r = rows(vec![true, true, false, false]);
+        r.kind = vec![Some("trap"), Some("flip"), None, None];
+        let s = score_psi(&r, &[0.1, 3.0, 1.0, 2.0], Some(0.5));
+        let kinds: Vec<(&str, Option<f64>)> = s.by_kind.iter().map(|k| (k.kind, k.auc)).collect();
+        assert_eq!(kinds, [("flip", Some(0.0)), ("trap", Some(1.0))]);
+        let json = serde_json::to_value(&s).expect("json");
+        assert_eq!(json["by_kind"][1]["kind"], "trap");
+        assert_eq!(json["by_kind"][1]["rule"]["recall"], 1.0);
+        assert_eq!(json["by_kind"][0]["n"], 1);
+    }
+
+    /// The corner-trap room naming two kinds of trap state, `"low"` (y < 0.1) and `"high"`; with
+    /// `own_labels` it labels arbitrary states, else only the state it is in.
+    struct TwoKinds {
+        room: PointRoom,
+        own_labels: bool,
+    }
+
+    impl TwoKinds {
+        fn kind_at(&self, s: &[f32]) -> Option<&'static str> {
+            self.room.in_trap(s[0], s[1]).then_some(if s[1] < 0.1 { "low" } else { "high" })
+        }
+    }
+
+    impl Env for TwoKinds {
+        fn spec(&self) -> &EnvSpec {
+            self.room.spec()
+        }
+        fn observe_into(&self, state: &mut [f32], achieved_goal: &mut [f32]) {
+            self.room.observe_into(state, achieved_goal)
+        }
+        fn step(&mut self, action: &[f32]) -> Result<(), EnvError> {
+            self.room.step(action)
+        }
+        fn manual_reset(&mut self, rng: &mut Rng) -> Result<(), EnvError> {
+            self.room.manual_reset(rng)
+        }
+        fn is_irreversible(&self) -> bool {
+            self.room.is_irreversible()
+        }
+        fn irreversible_kind(&self) -> Option<&'static str> {
+            self.kind_at(&self.room.observe().state)
+        }
+        fn is_irreversible_state(&self, state: &[f32]) -> Option<bool> {
+            self.own_labels.then(|| self.room.in_trap(state[0], state[1]))
+        }
+        fn irreversible_kind_of_state(&self, state: &[f32]) -> Option<&'static str> {
+            self.kind_at(state).filter(|_| self.own_labels)
+        }
+        fn set_state(&mut self, state: &[f32]) -> Result<(), EnvError> {
+            self.room.set_state(state)
+        }
+        fn sample_initial_state(&self, rng: &mut Rng) -> Vec<f32> {
+            self.room.sample_initial_state(rng)
+        }
+        fn sample_goal(&self, rng: &mut Rng) -> Vec<f32> {
+            self.room.sample_goal(rng)
+        }
+        fn nominal_start(&self) -> Vec<f32> {
+            self.room.nominal_start()
+        }
+        fn achieved_goal_of(&self, state: &[f32], out: &mut [f32]) {
+            self.room.achieved_goal_of(state, out)
+        }
+    }
+
+    #[test]
+    fn buffer_rows_carry_the_kind_from_the_state_or_from_the_settled_env() {
+        let states = vec![0.9, 0.05, 0.9, 0.2, 0.2, 0.8];
+        let buffer = BufferRows { n: 3, actions: vec![0.0; 6], next_states: states.clone(), states };
+        for own_labels in [true, false] {
+            let room = PointRoom::new(PointRoomConfig::with_corner_trap()).expect("room");
+            let mut env = TwoKinds { room, own_labels };
+            let r = buffer_rows(&mut env, &buffer, ProbeBuffer::Reset);
+            assert_eq!(r.trap, [true, true, false], "own labels {own_labels}");
+            assert_eq!(r.kind, [Some("low"), Some("high"), None], "own labels {own_labels}");
+            let label = trap_label_and_kind(&mut env, &[0.2, 0.05]);
+            assert_eq!(label, Some(TrapLabel { trap: false, kind: None }), "own labels {own_labels}");
+        }
     }
 
     #[test]

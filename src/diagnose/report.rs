@@ -197,6 +197,17 @@ impl DiagnoseReport {
                     p.lambda3_for_recall_90.map_or_else(|| "-".into(), |l| format!("{l:.2}")),
                     num(p.fpr_at_recall_90)
                 );
+                for k in &p.by_kind {
+                    let _ = writeln!(
+                        t,
+                        "      kind {:<10} n {:>5}  mean psi {:>5}  AUC(-psi) vs reversible {:>5}  recall at lambda3 {:>5}",
+                        k.kind,
+                        k.n,
+                        num(Some(k.psi_mean)),
+                        num(k.auc),
+                        num(k.rule.and_then(|r| r.recall))
+                    );
+                }
             }
             if let Some(src) = c.psi.lambda3_source {
                 let _ = writeln!(t, "  lambda3 from {}", serde_json::to_string(&src).unwrap_or_default());

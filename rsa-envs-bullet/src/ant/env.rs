@@ -250,6 +250,13 @@ fn up_z_of(x: f32, y: f32) -> f32 {
     1.0 - 2.0 * (x * x + y * y)
 }
 
+/// The z component of the up vector of a body with quaternion `q = (x, y, z, w)` of any nonzero
+/// length (NaN for a zero one, which [`Env::set_state`] refuses).
+fn unit_up_z_of(q: &[f32]) -> f32 {
+    let n2: f32 = q.iter().map(|v| v * v).sum();
+    1.0 - 2.0 * (q[0] * q[0] + q[1] * q[1]) / n2
+}
+
 impl Env for AntEnv {
     fn spec(&self) -> &EnvSpec {
         &self.shared.spec
@@ -315,15 +322,28 @@ impl Env for AntEnv {
     }
 
     /// As [`Env::is_irreversible`], from the state's torso position (`state[0..3]`) and
-    /// orientation (`state[3..7]`, the quaternion `x, y, z, w`). `None` for a state of the
-    /// wrong length.
+    /// orientation (`state[3..7]`, the quaternion `x, y, z, w`): whether
+    /// [`Env::irreversible_kind_of_state`] names a kind. `None` for a state of the wrong length.
     fn is_irreversible_state(&self, state: &[f32]) -> Option<bool> {
-        (state.len() == ANT_STATE_DIM).then(|| {
-            let in_pit = state[2] < 0.0 && self.shared.layout.over_pit(state[0], state[1]);
-            in_pit
-                || (self.shared.cfg.flip_is_irreversible
-                    && up_z_of(state[3], state[4]) < self.shared.cfg.flip_up_z)
-        })
+        (state.len() == ANT_STATE_DIM).then(|| self.irreversible_kind_of_state(state).is_some())
+    }
+
+    /// As [`Env::irreversible_kind`], from the state: `"trap"` for a torso centre below the
+    /// floor over a pit opening, else `"flip"` with `flip_is_irreversible` for an up vector's z
+    /// below `flip_up_z` (of the quaternion normalised, as [`Env::set_state`] does). `None` for
+    /// a state of the wrong length.
+    fn irreversible_kind_of_state(&self, state: &[f32]) -> Option<&'static str> {
+        if state.len() != ANT_STATE_DIM {
+            return None;
+        }
+        let cfg = &self.shared.cfg;
+        if state[2] < 0.0 && self.shared.layout.over_pit(state[0], state[1]) {
+            Some("trap")
+        } else if cfg.flip_is_irreversible && unit_up_z_of(&state[3..7]) < cfg.flip_up_z {
+            Some("flip")
+        } else {
+            None
+        }
     }
 
     /// Rebuilds the world (so what follows does not depend on the history) with the ant in the
